@@ -1,0 +1,71 @@
+#pragma once
+// The contact force as a composition of small parts, each testable alone:
+// pair kinematics -> normal spring-dashpot (clipped) -> tangential spring with Coulomb cap.
+// Conventions: n points from i to j, t = z x n = (-n_y, n_x); forces are those on i.
+#include <algorithm>
+#include <cmath>
+
+#include "grainflow/contact/contact_law.hpp"
+
+namespace grainflow {
+
+struct PairKinematics {
+  double nx, ny;  // unit normal from i to j
+  double delta;   // overlap r_i + r_j - |r_ij| [d], > 0 in contact
+  double vn;      // rate of overlap d(delta)/dt = (v_i - v_j) . n [d/t_i]
+  double vt;      // sliding velocity of i's contact point relative to j's, along t [d/t_i]
+};
+
+// (dx, dy) = r_j - r_i (the image of j); (dvx, dvy) = v_i - v_j(image). Call only in contact.
+inline PairKinematics pair_kinematics(double dx, double dy, double dist, double ri, double rj, double dvx,
+                                      double dvy, double omega_i, double omega_j) {
+  PairKinematics k;
+  const double inv = 1.0 / dist;
+  k.nx = dx * inv;
+  k.ny = dy * inv;
+  k.delta = ri + rj - dist;
+  k.vn = dvx * k.nx + dvy * k.ny;
+  // contact points move at v_i + omega_i r_i t and v_j - omega_j r_j t
+  k.vt = -dvx * k.ny + dvy * k.nx + omega_i * ri + omega_j * rj;
+  return k;
+}
+
+// f_n = max(0, k_n delta + gamma_n d(delta)/dt): never attractive.
+inline double normal_force(double kn, double gamma_n, double delta, double vn) {
+  return std::max(0.0, kn * delta + gamma_n * vn);
+}
+
+struct TangentialForce {
+  double ft;     // force on i along t [P d]
+  bool sliding;  // the Coulomb cap was reached this step
+};
+
+// Incremental spring xi += v_t dt, f_t = -k_t xi, capped at mu f_n; on slip the spring is
+// reset to the length that carries exactly mu f_n (Cundall & Strack 1979).
+inline TangentialForce tangential_force(double kt, double mu, double fn, double vt, double dt, double& xi) {
+  xi += vt * dt;
+  const double trial = -kt * xi;
+  const double cap = mu * fn;
+  if (std::abs(trial) <= cap) return {trial, false};
+  const double ft = std::copysign(cap, trial);
+  xi = kt > 0.0 ? -ft / kt : 0.0;
+  return {ft, true};
+}
+
+struct ContactForce {
+  double fn, ft;  // normal (repulsive, >= 0) and tangential force magnitudes on i [P d]
+  bool sliding;
+};
+
+inline ContactForce contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
+                                  double& xi) {
+  const double fn = normal_force(law.kn, gamma_n, k.delta, k.vn);
+  if (law.mu == 0.0) {  // frictionless: no spring to keep
+    xi = 0.0;
+    return {fn, 0.0, false};
+  }
+  const TangentialForce t = tangential_force(law.kt, law.mu, fn, k.vt, dt, xi);
+  return {fn, t.ft, t.sliding};
+}
+
+}  // namespace grainflow

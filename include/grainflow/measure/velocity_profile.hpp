@@ -1,0 +1,29 @@
+#pragma once
+// Time-averaged mean velocity profile <v_x>(y) in bins of the reduced height y/Ly, and its
+// least-squares slope: in steady homogeneous shear it is linear with slope gammadot.
+#include <cstddef>
+#include <vector>
+
+#include "grainflow/state/particles.hpp"
+
+namespace grainflow {
+
+class VelocityProfile {
+ public:
+  explicit VelocityProfile(std::size_t bins = 10) : sum_(bins, 0.0), count_(bins, 0.0) {}
+
+  void accumulate(const Particles& p, double ly);
+  std::size_t bins() const { return sum_.size(); }
+  std::vector<double> mean_vx() const;
+  // bin centres in absolute height, for a cell of mean height ly
+  std::vector<double> centres(double ly) const;
+  // slope d<v_x>/dy of the least-squares line through the bin means, for mean height ly
+  double slope(double ly) const;
+  // largest deviation of a bin mean from that line [d/t_i]
+  double max_deviation(double ly) const;
+
+ private:
+  std::vector<double> sum_, count_;
+};
+
+}  // namespace grainflow

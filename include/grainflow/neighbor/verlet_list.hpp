@@ -1,0 +1,38 @@
+#pragma once
+// Half Verlet list in compressed rows: row i lists the partners j > i (ascending) whose
+// minimum-image distance was below r_i + r_j + skin at the last build. A transposed index
+// lets each particle gather the forces of the pairs where it is the partner, in a fixed
+// order, so the force sum does not depend on the thread count.
+#include <cstdint>
+#include <vector>
+
+#include "grainflow/geometry/lees_edwards_box.hpp"
+#include "grainflow/state/particles.hpp"
+
+namespace grainflow {
+
+struct VerletList {
+  std::vector<std::uint32_t> row_start;  // size N+1: pairs of i are [row_start[i], row_start[i+1])
+  std::vector<std::uint32_t> partner;    // j of each pair
+  std::vector<std::uint32_t> owner;      // i of each pair, for flat loops over pairs
+  std::vector<std::uint32_t> col_start;  // size N+1: pairs where p is the partner ...
+  std::vector<std::uint32_t> col_pair;   // ... are col_pair[col_start[p] .. col_start[p+1])
+
+  std::size_t pair_count() const { return partner.size(); }
+
+  // Build from positions with a cell list (brute force for cells under 3 x 3 bins).
+  // Requires Lx, Ly > 2 (2 r_max + skin), so that at most one image of a pair is in range.
+  void build(const Particles& p, const LeesEdwardsBox& box, double skin, int threads);
+
+  // O(N^2) minimum-image reference; the test oracle, and the builder for tiny cells.
+  void build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin);
+
+ private:
+  void finish_rows(std::size_t n, std::vector<std::vector<std::uint32_t>>& rows);
+};
+
+// Largest pair reach 2 r_max + skin, and the check that the cell is wide enough for it.
+double list_reach(const Particles& p, double skin);
+void require_cell_fits_list(const LeesEdwardsBox& box, double reach);
+
+}  // namespace grainflow

@@ -1,0 +1,45 @@
+#pragma once
+// One state point (I, K): prepare (or load) a packing at P, shear it at gammadot = I / t_i,
+// sample the steady state and return the run's JSON record.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "grainflow/sim/simulation.hpp"
+
+namespace grainflow {
+
+struct ShearRunSpec {
+  double inertial_number = 0.1;  // I = gammadot t_i
+  double softness = 1e-3;        // K = P d / k_n
+  std::size_t n = 10000;         // grains
+  double strain = 5.0;           // sheared strain units after the start of shear
+  std::uint64_t seed = 1;
+  int threads = 1;
+  double steps_per_collision = 50.0;  // n_c
+  double skin = 0.2;                  // [d]
+  double restitution = 0.5;
+  double friction = 0.5;
+  double kt_over_kn = 0.5;
+  double response_strain = 1.0;       // pressure-control response time, in strain units
+  double samples_per_strain = 20.0;   // the paper: 300 samples over 15 strain units
+  std::size_t profile_bins = 10;
+  std::string prepared_in, prepared_out;  // reuse / save the compressed packing
+
+  // Throws InputError naming the flag and its allowed range.
+  void validate() const;
+};
+
+using Progress = std::function<void(const std::string&)>;
+
+// The packing at P (made, or loaded from spec.prepared_in), sheared from the affine profile,
+// ready to step; `preparation` receives how it was made.
+std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::json& preparation,
+                                          const Progress& progress = {});
+
+nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress = {});
+
+}  // namespace grainflow

@@ -1,0 +1,135 @@
+#pragma once
+// One simulation: const parameters, the state (grains, cell, contacts), the workspace, and a
+// step() whose comments tell the pipeline. Nothing here is global: many simulations can run
+// side by side, each on its own threads.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "grainflow/contact/contact_law.hpp"
+#include "grainflow/geometry/lees_edwards_box.hpp"
+#include "grainflow/integrate/pressure_control.hpp"
+#include "grainflow/integrate/velocity_verlet.hpp"
+#include "grainflow/neighbor/rebuild_criterion.hpp"
+#include "grainflow/neighbor/verlet_list.hpp"
+#include "grainflow/state/contact_history.hpp"
+#include "grainflow/state/particles.hpp"
+
+namespace grainflow {
+
+// How the cell lengths move: fixed, y held at sigma_yy = P (shear), or x and y each held at P
+// (isotropic compression during preparation).
+enum class CellControl { Fixed, NormalStressY, IsotropicXY };
+
+struct SimParams {
+  ContactSpec contact;
+  double density = 1.0;       // rho, areal [mass/d^2]
+  double steps_per_collision = 50.0;  // n_c: dt = t_c(smallest pair) / n_c
+  double skin = 0.2;          // Verlet skin [d]
+  CellControl control = CellControl::NormalStressY;
+  PressureControl pressure;   // target and response time
+  int threads = 1;
+};
+
+// Stress in the compression-positive convention, sigma_ab = (1/A) [sum_c f_a r_b + sum_i m u_a u_b],
+// f the force on j from i, r = r_j - r_i, u the velocity relative to the mean shear flow.
+struct Stress {
+  double xx = 0, xy = 0, yx = 0, yy = 0;
+};
+
+struct ForceSummary {
+  Stress contact;             // contact part (virial / area)
+  double stiffness_xx = 0.0;  // affine stiffness -d sigma_xx / d ln Lx from the contacts
+  double stiffness_yy = 0.0;
+  double contacts = 0.0;      // pairs with overlap > 0
+  double sliding = 0.0;       // of those, at the Coulomb limit
+};
+
+// Wall time spent in each stage of step() [s], for the benchmark's breakdown.
+struct PhaseTimes {
+  double integrate = 0, pressure = 0, neighbor = 0, forces = 0;
+};
+
+class Simulation {
+ public:
+  Simulation(SimParams params, Particles grains, LeesEdwardsBox box);
+
+  void step();
+  void run_steps(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) step();
+  }
+
+  const SimParams& params() const { return params_; }
+  const ContactLaw& law() const { return law_; }
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  double strain() const { return strain_; }
+  std::int64_t list_builds() const { return list_builds_; }
+  const PhaseTimes& phase_times() const { return phase_times_; }
+  void reset_phase_times() { phase_times_ = {}; }
+
+  const Particles& particles() const { return p_; }
+  Particles& particles_mut() { return p_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  const VerletList& pairs() const { return list_; }
+  const ContactHistory& history() const { return history_; }
+  ContactHistory& history_mut() { return history_; }
+
+  // contact part, stiffness and counts from the last force evaluation
+  const ForceSummary& forces() const { return summary_; }
+  // kinetic part from the current velocities (relative to the mean shear flow)
+  Stress kinetic_stress() const;
+  Stress stress() const;  // contact + kinetic
+  double solid_fraction() const;
+  double kinetic_energy() const;  // total, lab frame, translation + rotation
+  double coordination() const { return 2.0 * summary_.contacts / static_cast<double>(p_.size()); }
+
+  // per-pair forces of the last evaluation, on `owner` from `partner` [P d]
+  const std::vector<double>& pair_fx() const { return pair_fx_; }
+  const std::vector<double>& pair_fy() const { return pair_fy_; }
+
+  void set_control(CellControl c) { params_.control = c; }
+  void set_pressure_control(PressureControl pc) { params_.pressure = pc; }
+  void set_shear_rate(double gd) { box_.set_shear_rate(gd); }
+  void set_time(double t, std::int64_t steps, double strain) {
+    time_ = t;
+    steps_ = steps;
+    strain_ = strain;
+  }
+  void set_shift(double s) { box_.set_shift(s); }
+
+  // force a rebuild (after the state was changed from outside) and re-evaluate the forces
+  void refresh();
+
+ private:
+  void rebuild_list();
+  void compute_forces();
+  CellRescale cell_rescale();
+
+  SimParams params_;
+  ContactLaw law_;
+  double dt_ = 0.0;
+  Particles p_;
+  LeesEdwardsBox box_;
+  VerletList list_;
+  ContactHistory history_;
+  DisplacementSinceBuild moved_;
+  double longest_contact_ = 0.0;
+
+  // per-pair workspace, in list order
+  std::vector<double> pair_gamma_, pair_fx_, pair_fy_, pair_ft_;
+  std::vector<std::array<double, 8>> partials8_;
+  mutable std::vector<std::array<double, 3>> partials3_;
+  ForceSummary summary_;
+  Stress kinetic_;  // kinetic stress at the end of the last step
+
+  PhaseTimes phase_times_;
+  double time_ = 0.0, strain_ = 0.0;
+  std::int64_t steps_ = 0, list_builds_ = 0;
+};
+
+// Time step rule: dt = t_c / n_c with t_c the collision time of the two smallest grains.
+double stable_time_step(const Particles& p, const ContactLaw& law, double steps_per_collision);
+
+}  // namespace grainflow

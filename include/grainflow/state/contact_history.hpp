@@ -1,0 +1,21 @@
+#pragma once
+// Per-contact memory (the tangential spring) keyed by the pair (i, j), i < j, stored in the
+// order of a compressed-row pair list. Rebuilding the pair list carries the history over by
+// key, so a contact keeps its spring across neighbour-list rebuilds and boundary crossings.
+#include <cstdint>
+#include <vector>
+
+namespace grainflow {
+
+struct ContactHistory {
+  // tangential spring elongation xi_t [d] of each pair, signed along t = z x n(i->j)
+  std::vector<double> xi;
+
+  // Move the springs from the pair order (old_rows, old_cols) to (new_rows, new_cols).
+  // Rows are indexed by i; each row lists partners j > i in ascending order. Pairs absent
+  // from the old list start with xi = 0.
+  void carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
+                  const std::vector<std::uint32_t>& new_rows, const std::vector<std::uint32_t>& new_cols);
+};
+
+}  // namespace grainflow

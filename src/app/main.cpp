@@ -1,0 +1,189 @@
+// grainflow command line: `run` one state point, `bench` the time-step loop.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/core/version.hpp"
+#include "grainflow/sim/shear_run.hpp"
+#include "grainflow/sim/state_io.hpp"
+
+namespace {
+
+using grainflow::ShearRunSpec;
+
+constexpr int kBadInput = 2;
+
+struct RunFlags {
+  ShearRunSpec spec;
+  long long n = 10000;
+  std::string out = "run.json";
+  bool quiet = false;
+};
+
+// Flags shared by `run` and `bench`, each with its unit and range in the help text.
+void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
+  ShearRunSpec& s = f.spec;
+  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 10]")
+      ->capture_default_str();
+  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.1]")->capture_default_str();
+  cmd.add_option("--N", f.n, "number of disks, in [2, 1e7]")->capture_default_str();
+  cmd.add_option("--seed", s.seed, "random seed of the packing, >= 0")->capture_default_str();
+  cmd.add_option("--threads", s.threads, "OpenMP threads for this run, in [1, 1024]")->capture_default_str();
+  cmd.add_option("--nc", s.steps_per_collision,
+                 "time steps per collision of the two smallest grains (dt = t_c/nc), in [5, 1e5]")
+      ->capture_default_str();
+  cmd.add_option("--skin", s.skin, "Verlet skin [d], in (0, 2]")->capture_default_str();
+  cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
+  cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
+  cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")
+      ->capture_default_str();
+  cmd.add_option("--pressure-response", s.response_strain,
+                 "response time of the height control [strain units], in (0, 1000]")
+      ->capture_default_str();
+  cmd.add_option("--prepared-in", s.prepared_in, "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
+  cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");
+  cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
+}
+
+void finish_spec(RunFlags& f) {
+  if (f.n < 2 || f.n > 10000000)
+    throw grainflow::InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(f.n) + ")");
+  f.spec.n = static_cast<std::size_t>(f.n);
+  f.spec.validate();
+}
+
+grainflow::Progress progress_for(const RunFlags& f) {
+  if (f.quiet) return {};
+  return [](const std::string& s) { std::fprintf(stderr, "grainflow: %s\n", s.c_str()); };
+}
+
+int run_command(RunFlags& f) {
+  finish_spec(f);
+  grainflow::require_writable(f.out, "--out");  // refuse before any work, leave nothing behind
+  const nlohmann::json result = grainflow::run_shear(f.spec, progress_for(f));
+  grainflow::write_file_atomically(f.out, result.dump(2) + "\n", "--out");
+  if (!f.quiet) {
+    const auto& o = result["observables"];
+    std::fprintf(stderr, "grainflow: wrote %s: mu_eff = %.4f +- %.4f, phi = %.4f, Z = %.3f, sigma_yy/P = %.4f, %.3g particle-steps/s\n",
+                 f.out.c_str(), o["mu_eff"]["value"].get<double>(), o["mu_eff"]["stderr"].get<double>(),
+                 o["phi"]["value"].get<double>(), o["Z"]["value"].get<double>(),
+                 o["sigma_yy_over_P"]["value"].get<double>(), result["particle_steps_per_s"].get<double>());
+  }
+  return 0;
+}
+
+struct BenchFlags {
+  long long steps = 2000;
+  double warm_strain = 0.5;
+  int repeats = 5;
+  bool json = false;
+};
+
+int bench_command(RunFlags& f, const BenchFlags& b) {
+  finish_spec(f);
+  if (b.steps < 1) throw grainflow::InputError("--steps", "must be >= 1");
+  if (b.repeats < 1 || b.repeats > 1000) throw grainflow::InputError("--repeats", "must be in [1, 1000]");
+  if (!(b.warm_strain >= 0.0)) throw grainflow::InputError("--warm-strain", "must be >= 0");
+  nlohmann::json prep;
+  auto sim = grainflow::prepare_shear(f.spec, prep, progress_for(f));
+  // reach a sheared state before timing
+  const auto warm = static_cast<long long>(b.warm_strain / (f.spec.inertial_number * sim->dt()));
+  sim->run_steps(warm);
+  std::vector<double> rates;
+  nlohmann::json phases = nlohmann::json::array();
+  for (int r = 0; r < b.repeats; ++r) {
+    sim->reset_phase_times();
+    const auto builds0 = sim->list_builds();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim->run_steps(b.steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rates.push_back(static_cast<double>(f.spec.n) * static_cast<double>(b.steps) / wall);
+    const auto& pt = sim->phase_times();
+    const double per = 1e6 / static_cast<double>(b.steps);
+    phases.push_back({{"wall_s", wall},
+                      {"us_per_step", {{"neighbor", pt.neighbor * per},
+                                       {"forces", pt.forces * per},
+                                       {"integrate", pt.integrate * per},
+                                       {"pressure", pt.pressure * per}}},
+                      {"list_builds", sim->list_builds() - builds0}});
+  }
+  std::vector<double> sorted = rates;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  nlohmann::json out = {{"N", f.spec.n},
+                        {"I", f.spec.inertial_number},
+                        {"K", f.spec.softness},
+                        {"threads", f.spec.threads},
+                        {"steps", b.steps},
+                        {"repeats", b.repeats},
+                        {"dt", sim->dt()},
+                        {"particle_steps_per_s", median},
+                        {"particle_steps_per_s_all", rates},
+                        {"pairs_in_list", sim->pairs().pair_count()},
+                        {"contacts", sim->forces().contacts},
+                        {"repeat_detail", phases},
+                        {"version", grainflow::kVersion},
+                        {"commit", grainflow::kGitCommit}};
+  if (b.json)
+    std::cout << out.dump(2) << "\n";
+  else
+    std::printf("grainflow N=%zu I=%g K=%g threads=%d particle_steps_per_s=%.4g (median of %d)\n", f.spec.n,
+                f.spec.inertial_number, f.spec.softness, f.spec.threads, median, b.repeats);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grainflow: 2D plane shear of frictional disks at prescribed normal stress (Lees-Edwards, DEM)"};
+  app.set_version_flag("--version", std::string(grainflow::kVersion) + " (" + grainflow::kGitCommit + ")");
+  app.require_subcommand(1);
+
+  RunFlags run_flags;
+  CLI::App* run = app.add_subcommand("run", "simulate one (I, K) state point and write its JSON record");
+  add_state_point_flags(*run, run_flags);
+  run->add_option("--strain", run_flags.spec.strain, "sheared strain units, in (0, 1e7]")->capture_default_str();
+  run->add_option("--samples-per-strain", run_flags.spec.samples_per_strain,
+                  "samples per strain unit (the paper: 20), in (0, 1e4]")
+      ->capture_default_str();
+  run->add_option("--out", run_flags.out, "output JSON path")->capture_default_str();
+
+  RunFlags bench_flags;
+  BenchFlags bench_opts;
+  CLI::App* bench = app.add_subcommand("bench", "particle-steps per second in a sheared steady state");
+  add_state_point_flags(*bench, bench_flags);
+  bench->add_option("--steps", bench_opts.steps, "timed steps per repeat, >= 1")->capture_default_str();
+  bench->add_option("--repeats", bench_opts.repeats, "timed repeats (the median is reported), in [1, 1000]")
+      ->capture_default_str();
+  bench->add_option("--warm-strain", bench_opts.warm_strain, "strain sheared before timing, >= 0")
+      ->capture_default_str();
+  bench->add_flag("--json", bench_opts.json, "print the result as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "grainflow: error: %s\n", e.what());
+    return kBadInput;
+  }
+  try {
+    if (*run) return run_command(run_flags);
+    if (*bench) return bench_command(bench_flags, bench_opts);
+  } catch (const grainflow::InputError& e) {
+    std::fprintf(stderr, "grainflow: error: %s\n", e.what());
+    return kBadInput;
+  } catch (const grainflow::SimulationError& e) {
+    std::fprintf(stderr, "grainflow: simulation failed: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

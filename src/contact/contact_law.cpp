@@ -1,0 +1,62 @@
+#include "grainflow/contact/contact_law.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "grainflow/core/input_error.hpp"
+
+namespace grainflow {
+
+namespace {
+// phase w t* at which the clipped force first vanishes (see header)
+double clip_phase(double zeta) {
+  const double w = std::sqrt(1.0 - zeta * zeta);
+  return std::numbers::pi - std::atan2(2.0 * zeta * w, 1.0 - 2.0 * zeta * zeta);
+}
+}  // namespace
+
+double clipped_duration_times_w0(double zeta) { return clip_phase(zeta) / std::sqrt(1.0 - zeta * zeta); }
+
+double clipped_restitution(double zeta) {
+  const double w = std::sqrt(1.0 - zeta * zeta);
+  const double phase = clip_phase(zeta);
+  // delta'(t*)/v0 = exp(-zeta w0 t*) (cos(w t*) - zeta sin(w t*)/w), with w0 = 1
+  return std::exp(-zeta * phase / w) * (zeta * std::sin(phase) / w - std::cos(phase));
+}
+
+double damping_ratio_for_restitution(double e) {
+  if (!(e >= kMinRestitution && e <= 1.0))
+    throw InputError("restitution", "must be in [" + std::to_string(kMinRestitution) + ", 1] (got " +
+                                        std::to_string(e) + ")");
+  if (e == 1.0) return 0.0;
+  double lo = 0.0, hi = 0.999999;  // clipped_restitution decreases monotonically in zeta
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (clipped_restitution(mid) > e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double ContactLaw::damping(double m_eff) const { return 2.0 * zeta * std::sqrt(m_eff * kn); }
+
+double ContactLaw::contact_duration(double m_eff) const {
+  return clipped_duration_times_w0(zeta) * std::sqrt(m_eff / kn);
+}
+
+ContactLaw make_contact_law(const ContactSpec& spec) {
+  if (!(spec.softness > 0.0 && spec.softness <= 0.1))
+    throw InputError("K", "must be in (0, 0.1] (got " + std::to_string(spec.softness) + ")");
+  if (!(spec.friction >= 0.0 && spec.friction <= 10.0))
+    throw InputError("mu", "must be in [0, 10] (got " + std::to_string(spec.friction) + ")");
+  if (!(spec.kt_over_kn >= 0.0 && spec.kt_over_kn <= 1.0))
+    throw InputError("kt-ratio", "must be in [0, 1] (got " + std::to_string(spec.kt_over_kn) + ")");
+  ContactLaw law;
+  law.kn = spec.pressure * spec.diameter / spec.softness;  // K = P d / k_n
+  law.kt = spec.kt_over_kn * law.kn;
+  law.mu = spec.friction;
+  law.zeta = damping_ratio_for_restitution(spec.restitution);
+  return law;
+}
+
+}  // namespace grainflow

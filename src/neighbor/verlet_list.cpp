@@ -1,0 +1,128 @@
+#include "grainflow/neighbor/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "grainflow/core/input_error.hpp"
+
+namespace grainflow {
+
+double list_reach(const Particles& p, double skin) {
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  return 2.0 * r_max + skin;
+}
+
+void require_cell_fits_list(const LeesEdwardsBox& box, double reach) {
+  if (!(box.lx() > 2.0 * reach && box.ly() > 2.0 * reach))
+    throw InputError("N", "cell " + std::to_string(box.lx()) + " x " + std::to_string(box.ly()) +
+                              " is narrower than twice the pair reach " + std::to_string(reach) +
+                              " [d]; use more grains");
+}
+
+namespace {
+
+inline bool in_reach(const Particles& p, const LeesEdwardsBox& box, std::size_t i, std::size_t j, double skin) {
+  const ImageDisplacement r = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+  const double reach = p.radius[i] + p.radius[j] + skin;
+  return r.dx * r.dx + r.dy * r.dy < reach * reach;
+}
+
+}  // namespace
+
+void VerletList::finish_rows(std::size_t n, std::vector<std::vector<std::uint32_t>>& rows) {
+  row_start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::sort(rows[i].begin(), rows[i].end());
+    row_start[i + 1] = row_start[i] + static_cast<std::uint32_t>(rows[i].size());
+  }
+  partner.resize(row_start[n]);
+  owner.resize(row_start[n]);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy(rows[i].begin(), rows[i].end(), partner.begin() + row_start[i]);
+    std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
+  }
+  // transposed index by counting sort on the partner; pair order within a column ascends
+  col_start.assign(n + 1, 0);
+  for (std::uint32_t j : partner) ++col_start[j + 1];
+  for (std::size_t k = 0; k < n; ++k) col_start[k + 1] += col_start[k];
+  col_pair.resize(partner.size());
+  std::vector<std::uint32_t> fill(col_start.begin(), col_start.end() - 1);
+  for (std::uint32_t k = 0; k < partner.size(); ++k) col_pair[fill[partner[k]]++] = k;
+}
+
+void VerletList::build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin) {
+  const std::size_t n = p.size();
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (in_reach(p, box, i, j, skin)) rows[i].push_back(static_cast<std::uint32_t>(j));
+  finish_rows(n, rows);
+}
+
+void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double skin, int threads) {
+  const std::size_t n = p.size();
+  const double reach = list_reach(p, skin);
+  require_cell_fits_list(box, reach);
+  // bins at least one reach wide, so the 3 x 3 stencil (shifted across y) covers the reach
+  const int nx = static_cast<int>(std::floor(box.lx() / reach));
+  const int ny = static_cast<int>(std::floor(box.ly() / reach));
+  if (nx < 3 || ny < 3) {
+    build_brute_force(p, box, skin);
+    return;
+  }
+  const double wx = box.lx() / nx, wy = box.ly() / ny;
+  auto column_of = [&](double x) {
+    int c = static_cast<int>(std::floor(x / wx)) % nx;
+    return c < 0 ? c + nx : c;
+  };
+  auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
+
+  // bin the particles (counting sort by cell)
+  const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  std::vector<std::uint32_t> cell_of(n), cell_start(n_cells + 1, 0), cell_members(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of[i] = static_cast<std::uint32_t>(row_of(p.y[i]) * nx + column_of(p.x[i]));
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // each particle scans 3 rows; a row across the y boundary is offset by the shift
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  const long long nn = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long ii = 0; ii < nn; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const int cy = static_cast<int>(cell_of[i]) / nx;
+    for (int dyc = -1; dyc <= 1; ++dyc) {
+      int row = cy + dyc;
+      double x_offset = 0.0;
+      if (row < 0) {  // partners in the top row are seen through image k = -1 at x - shift
+        row += ny;
+        x_offset = box.shift();
+      } else if (row >= ny) {  // partners in the bottom row, image k = +1 at x + shift
+        row -= ny;
+        x_offset = -box.shift();
+      }
+      const double xc = p.x[i] + x_offset;
+      const int c_lo = static_cast<int>(std::floor((xc - reach) / wx));
+      const int c_hi = static_cast<int>(std::floor((xc + reach) / wx));
+      for (int c = c_lo; c <= c_hi; ++c) {
+        const int col = ((c % nx) + nx) % nx;
+        const std::size_t cell = static_cast<std::size_t>(row * nx + col);
+        for (std::uint32_t m = cell_start[cell]; m < cell_start[cell + 1]; ++m) {
+          const std::uint32_t j = cell_members[m];
+          if (j > i && in_reach(p, box, i, j, skin)) rows[i].push_back(j);
+        }
+      }
+    }
+  }
+  finish_rows(n, rows);
+}
+
+}  // namespace grainflow

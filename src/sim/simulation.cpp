@@ -1,0 +1,243 @@
+#include "grainflow/sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "grainflow/contact/contact_force.hpp"
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/core/parallel.hpp"
+
+namespace grainflow {
+
+double stable_time_step(const Particles& p, const ContactLaw& law, double steps_per_collision) {
+  if (!(steps_per_collision >= 5.0 && steps_per_collision <= 1e5))
+    throw InputError("nc", "steps per collision must be in [5, 1e5] (got " + std::to_string(steps_per_collision) + ")");
+  // the two lightest grains make the fastest collision
+  double m1 = INFINITY, m2 = INFINITY;
+  for (double im : p.inv_mass) {
+    const double m = 1.0 / im;
+    if (m < m1) {
+      m2 = m1;
+      m1 = m;
+    } else if (m < m2) {
+      m2 = m;
+    }
+  }
+  if (!std::isfinite(m2)) m2 = m1;
+  const double m_eff = m1 * m2 / (m1 + m2);
+  return law.contact_duration(m_eff) / steps_per_collision;
+}
+
+Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
+    : params_(params), law_(make_contact_law(params.contact)), p_(std::move(grains)), box_(box) {
+  if (p_.size() < 2) throw InputError("N", "must be >= 2 (got " + std::to_string(p_.size()) + ")");
+  if (!(params_.skin > 0.0 && params_.skin <= 2.0))
+    throw InputError("skin", "must be in (0, 2] [d] (got " + std::to_string(params_.skin) + ")");
+  if (!(params_.pressure.response_time > 0.0))
+    throw InputError("pressure-response", "must be > 0 (got " + std::to_string(params_.pressure.response_time) + ")");
+  dt_ = stable_time_step(p_, law_, params_.steps_per_collision);
+  double r_max = 0.0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  longest_contact_ = 2.0 * r_max;
+  refresh();
+}
+
+void Simulation::refresh() {
+  rebuild_list();
+  compute_forces();
+  kinetic_ = kinetic_stress();
+}
+
+void Simulation::rebuild_list() {
+  const std::vector<std::uint32_t> old_rows = list_.row_start, old_cols = list_.partner;
+  list_.build(p_, box_, params_.skin, params_.threads);
+  history_.carry_over(old_rows, old_cols, list_.row_start, list_.partner);
+  const std::size_t n_pairs = list_.pair_count();
+  pair_gamma_.resize(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const double mi = p_.mass(list_.owner[k]), mj = p_.mass(list_.partner[k]);
+    pair_gamma_[k] = law_.damping(mi * mj / (mi + mj));  // gamma_n = 2 zeta sqrt(m_eff k_n)
+  }
+  pair_fx_.assign(n_pairs, 0.0);
+  pair_fy_.assign(n_pairs, 0.0);
+  pair_ft_.assign(n_pairs, 0.0);
+  moved_.reset(p_.size());
+  ++list_builds_;
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n_pairs = list_.pair_count();
+  const double dt = dt_;
+  const ContactLaw law = law_;
+  const LeesEdwardsBox box = box_;
+  const std::uint32_t* owner = list_.owner.data();
+  const std::uint32_t* partner = list_.partner.data();
+  const double *x = p_.x.data(), *y = p_.y.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
+  const double *om = p_.omega.data(), *rad = p_.radius.data();
+  const double* gamma = pair_gamma_.data();
+  double* xi = history_.xi.data();
+  double *pfx = pair_fx_.data(), *pfy = pair_fy_.data(), *pft = pair_ft_.data();
+
+  // pair loop: one body per pair, its force kept in the pair's slot (no write conflicts)
+  const std::array<double, 8> sums =
+      chunked_sum<8>(n_pairs, params_.threads, partials8_, [=](std::size_t k) -> std::array<double, 8> {
+        const std::uint32_t i = owner[k], j = partner[k];
+        const ImageDisplacement r = box.minimum_image(x[j] - x[i], y[j] - y[i]);
+        const double dist2 = r.dx * r.dx + r.dy * r.dy;
+        const double reach = rad[i] + rad[j];
+        if (dist2 >= reach * reach) {  // apart: no force, the spring is forgotten
+          pfx[k] = pfy[k] = pft[k] = 0.0;
+          xi[k] = 0.0;
+          return {};
+        }
+        const double dist = std::sqrt(dist2);
+        // relative velocity of i with respect to j's image, including the Lees-Edwards jump
+        const double dvx = vx[i] - box.image_vx(vx[j], r.k);
+        const double dvy = vy[i] - vy[j];
+        const PairKinematics kin = pair_kinematics(r.dx, r.dy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
+        const ContactForce f = contact_force(law, gamma[k], kin, dt, xi[k]);
+        // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
+        const double fxi = -f.fn * kin.nx - f.ft * kin.ny;
+        const double fyi = -f.fn * kin.ny + f.ft * kin.nx;
+        pfx[k] = fxi;
+        pfy[k] = fyi;
+        pft[k] = f.ft;
+        // virial with the force on j (-F_i) and the branch vector r_j - r_i
+        const double sxx = f.fn > 0.0 ? law.kn * r.dx * r.dx * r.dx * r.dx / dist2 : 0.0;
+        const double syy = f.fn > 0.0 ? law.kn * r.dy * r.dy * r.dy * r.dy / dist2 : 0.0;
+        return {-fxi * r.dx, -fxi * r.dy, -fyi * r.dx, -fyi * r.dy, sxx, syy, 1.0, f.sliding ? 1.0 : 0.0};
+      });
+  const double inv_area = 1.0 / box_.area();
+  summary_.contact = {sums[0] * inv_area, sums[1] * inv_area, sums[2] * inv_area, sums[3] * inv_area};
+  summary_.stiffness_xx = sums[4] * inv_area;
+  summary_.stiffness_yy = sums[5] * inv_area;
+  summary_.contacts = sums[6];
+  summary_.sliding = sums[7];
+  if (!std::isfinite(sums[0] + sums[3]))
+    throw SimulationError("non-finite contact force at step " + std::to_string(steps_) + " (time step too large?)");
+
+  // gather: each grain adds its pairs in list order, then those where it is the partner
+  const std::uint32_t *row = list_.row_start.data(), *col = list_.col_start.data(), *cp = list_.col_pair.data();
+  double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
+  const long long n = static_cast<long long>(p_.size());
+#pragma omp parallel for schedule(static) num_threads(params_.threads)
+  for (long long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    double gx = 0.0, gy = 0.0, gt = 0.0;
+    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+      gx += pfx[k];
+      gy += pfy[k];
+      gt += pft[k];
+    }
+    for (std::uint32_t m = col[i]; m < col[i + 1]; ++m) {
+      const std::uint32_t k = cp[m];
+      gx -= pfx[k];
+      gy -= pfy[k];
+      gt += pft[k];  // both grains turn the same way: T_i = r_i f_t, T_j = r_j f_t
+    }
+    fx[i] = gx;
+    fy[i] = gy;
+    tq[i] = rad[i] * gt;
+  }
+}
+
+Stress Simulation::kinetic_stress() const {
+  const double gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
+  const Particles& p = p_;
+  const std::array<double, 3> k = chunked_sum<3>(p.size(), params_.threads, partials3_, [&](std::size_t i) {
+    const double m = 1.0 / p.inv_mass[i];
+    const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
+    const double uy = p.vy[i];
+    return std::array<double, 3>{m * ux * ux, m * ux * uy, m * uy * uy};
+  });
+  const double inv_area = 1.0 / box_.area();
+  return {k[0] * inv_area, k[1] * inv_area, k[1] * inv_area, k[2] * inv_area};
+}
+
+Stress Simulation::stress() const {
+  const Stress& c = summary_.contact;
+  return {c.xx + kinetic_.xx, c.xy + kinetic_.xy, c.yx + kinetic_.yx, c.yy + kinetic_.yy};
+}
+
+double Simulation::solid_fraction() const {
+  double a = 0.0;
+  for (double r : p_.radius) a += std::numbers::pi * r * r;
+  return a / box_.area();
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]) / p_.inv_mass[i] +
+         0.5 * p_.omega[i] * p_.omega[i] / p_.inv_inertia[i];
+  return e;
+}
+
+CellRescale Simulation::cell_rescale() {
+  const Stress s = stress();
+  // the area term: sigma ~ W / A also falls as the cell grows at fixed contact forces
+  switch (params_.control) {
+    case CellControl::Fixed:
+      return {};
+    case CellControl::NormalStressY:
+      return {1.0, std::exp(params_.pressure.log_increment(s.yy, summary_.stiffness_yy + s.yy, dt_))};
+    case CellControl::IsotropicXY:
+      return {std::exp(params_.pressure.log_increment(s.xx, summary_.stiffness_xx + s.xx, dt_)),
+              std::exp(params_.pressure.log_increment(s.yy, summary_.stiffness_yy + s.yy, dt_))};
+  }
+  return {};
+}
+
+void Simulation::step() {
+  using clock = std::chrono::steady_clock;
+  auto lap = [last = clock::now()](double& into) mutable {
+    const auto now = clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
+  PhaseTimes& pt = phase_times_;
+
+  // 1. first half kick with the forces at t
+  kick(p_, 0.5 * dt_, params_.threads);
+  lap(pt.integrate);
+
+  // 2. the cell: lengths from the pressure control (stress at t), shift from the shear
+  const LeesEdwardsBox old_box = box_;
+  const CellRescale scale = cell_rescale();
+  box_.advance_shift(dt_);
+  box_.set_lengths(box_.lx() * scale.sx, box_.ly() * scale.sy);
+  lap(pt.pressure);
+
+  // 3. drift, affine rescale and Lees-Edwards wrap; displacement since the list was built
+  const double d_max = drift(p_, old_box, box_, scale, dt_, moved_, params_.threads);
+  moved_.strain += old_box.shear_rate() * dt_;
+  moved_.log_dilation += std::abs(std::log(scale.sx)) + std::abs(std::log(scale.sy));
+  lap(pt.integrate);
+
+  // 4. a new list only once the skin may be spent
+  if (list_is_stale(d_max, moved_.strain, moved_.log_dilation, longest_contact_, params_.skin)) rebuild_list();
+  lap(pt.neighbor);
+
+  // 5. forces at t + dt (with the contact stress and stiffness)
+  compute_forces();
+  lap(pt.forces);
+
+  // 6. second half kick
+  kick(p_, 0.5 * dt_, params_.threads);
+  lap(pt.integrate);
+
+  // 7. kinetic stress, read by the next pressure update
+  kinetic_ = kinetic_stress();
+  if (!std::isfinite(kinetic_.xx + kinetic_.yy))
+    throw SimulationError("non-finite velocity at step " + std::to_string(steps_));
+  lap(pt.pressure);
+
+  time_ += dt_;
+  strain_ += old_box.shear_rate() * dt_;
+  ++steps_;
+}
+
+}  // namespace grainflow

@@ -1,0 +1,140 @@
+#include "grainflow/sim/state_io.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "grainflow/core/input_error.hpp"
+
+namespace grainflow {
+
+nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_with) {
+  const Particles& p = sim.particles();
+  nlohmann::json j;
+  j["format"] = kStateFormat;
+  j["made_with"] = made_with;
+  j["time"] = sim.time();
+  j["steps"] = sim.steps();
+  j["strain"] = sim.strain();
+  j["box"] = {{"lx", sim.box().lx()}, {"ly", sim.box().ly()}, {"shift", sim.box().shift()},
+              {"shear_rate", sim.box().shear_rate()}};
+  j["grains"] = {{"x", p.x}, {"y", p.y}, {"vx", p.vx}, {"vy", p.vy}, {"omega", p.omega}, {"radius", p.radius},
+                 {"mass", std::vector<double>()}};
+  std::vector<double> mass(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) mass[i] = p.mass(i);
+  j["grains"]["mass"] = mass;
+  // springs of the pairs in contact, keyed by (i, j)
+  std::vector<std::uint32_t> pi, pj;
+  std::vector<double> xi;
+  const VerletList& list = sim.pairs();
+  for (std::size_t k = 0; k < list.pair_count(); ++k)
+    if (sim.history().xi[k] != 0.0) {
+      pi.push_back(list.owner[k]);
+      pj.push_back(list.partner[k]);
+      xi.push_back(sim.history().xi[k]);
+    }
+  j["contacts"] = {{"i", pi}, {"j", pj}, {"xi", xi}};
+  return j;
+}
+
+SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object() || j.value("format", "") != kStateFormat)
+    throw InputError("state", source + " is not a " + std::string(kStateFormat) + " file");
+  SavedState s;
+  try {
+    const auto& g = j.at("grains");
+    const auto x = g.at("x").get<std::vector<double>>();
+    const std::size_t n = x.size();
+    s.grains.resize(n);
+    s.grains.x = x;
+    s.grains.y = g.at("y").get<std::vector<double>>();
+    s.grains.vx = g.at("vx").get<std::vector<double>>();
+    s.grains.vy = g.at("vy").get<std::vector<double>>();
+    s.grains.omega = g.at("omega").get<std::vector<double>>();
+    const auto radius = g.at("radius").get<std::vector<double>>();
+    const auto mass = g.at("mass").get<std::vector<double>>();
+    for (auto* c : {&s.grains.y, &s.grains.vx, &s.grains.vy, &s.grains.omega})
+      if (c->size() != n) throw InputError("state", source + ": grain columns differ in length");
+    if (radius.size() != n || mass.size() != n) throw InputError("state", source + ": grain columns differ in length");
+    for (std::size_t i = 0; i < n; ++i) {
+      s.grains.radius[i] = radius[i];
+      s.grains.inv_mass[i] = 1.0 / mass[i];
+      s.grains.inv_inertia[i] = 2.0 / (mass[i] * radius[i] * radius[i]);
+    }
+    const auto& b = j.at("box");
+    s.box = LeesEdwardsBox(b.at("lx").get<double>(), b.at("ly").get<double>(), b.at("shear_rate").get<double>());
+    s.box.set_shift(b.at("shift").get<double>());
+    s.time = j.at("time").get<double>();
+    s.steps = j.at("steps").get<std::int64_t>();
+    s.strain = j.at("strain").get<double>();
+    s.made_with = j.at("made_with");
+    s.pair_i = j.at("contacts").at("i").get<std::vector<std::uint32_t>>();
+    s.pair_j = j.at("contacts").at("j").get<std::vector<std::uint32_t>>();
+    s.pair_xi = j.at("contacts").at("xi").get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("state", source + ": " + e.what());
+  }
+  return s;
+}
+
+void restore_history(Simulation& sim, const SavedState& s) {
+  // saved springs as a compressed-row list keyed like the live one, then carried over
+  const std::size_t n = sim.particles().size();
+  std::vector<std::uint32_t> rows(n + 1, 0), cols(s.pair_j.size());
+  std::vector<std::size_t> order(s.pair_i.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return s.pair_i[a] != s.pair_i[b] ? s.pair_i[a] < s.pair_i[b] : s.pair_j[a] < s.pair_j[b];
+  });
+  ContactHistory saved;
+  saved.xi.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (s.pair_i[order[k]] >= n) throw InputError("state", "contact index out of range");
+    ++rows[s.pair_i[order[k]] + 1];
+    cols[k] = s.pair_j[order[k]];
+    saved.xi[k] = s.pair_xi[order[k]];
+  }
+  for (std::size_t i = 0; i < n; ++i) rows[i + 1] += rows[i];
+  saved.carry_over(rows, cols, sim.pairs().row_start, sim.pairs().partner);
+  sim.history_mut() = saved;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text, const std::string& field) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError(field, "cannot write " + path + ": " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
+                  ::fsync(fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw InputError(field, "cannot write " + path + ": " + std::strerror(err));
+  }
+}
+
+void require_writable(const std::string& path, const std::string& field) {
+  const std::string probe = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw InputError(field, "cannot write " + path + ": " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(probe.c_str());
+}
+
+nlohmann::json read_json_file(const std::string& path, const std::string& field) {
+  std::ifstream in(path);
+  if (!in) throw InputError(field, "cannot read " + path + ": " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(field, path + " is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace grainflow

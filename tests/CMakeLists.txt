@@ -1,0 +1,9 @@
+# One test file per header, mirroring include/grainflow/<layer>/.
+file(GLOB_RECURSE GRAINFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+add_executable(grainflow_tests ${GRAINFLOW_TEST_SOURCES})
+target_link_libraries(grainflow_tests PRIVATE grainflow_engine GTest::gtest_main grainflow_warnings)
+include(GoogleTest)
+gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The command line itself: bad input is refused with exit status 2 and no output file.
+add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_input.sh $<TARGET_FILE:grainflow>)

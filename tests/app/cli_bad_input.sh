@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Bad input to `grainflow run`: a one-line error naming the flag, exit status 2, no output file.
+set -u
+bin=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() {  # expected-flag-in-message, then the arguments
+  local flag=$1
+  shift
+  local out="$work/out.json"
+  rm -f "$out"
+  local msg
+  msg=$("$bin" run --quiet --out "$out" "$@" 2>&1 >/dev/null)
+  local rc=$?
+  local lines
+  lines=$(printf '%s\n' "$msg" | grep -c .)
+  if [ "$rc" -ne 2 ] || [ "$lines" -ne 1 ] || ! printf '%s' "$msg" | grep -q -- "$flag" || [ -e "$out" ]; then
+    echo "FAIL: run $* -> rc=$rc lines=$lines msg=[$msg] output-exists=$([ -e "$out" ] && echo yes || echo no)"
+    fail=1
+  else
+    echo "ok: $* -> $msg"
+  fi
+}
+check "--I" --I 0
+check "--I" --I -1
+check "--K" --K 0
+check "--K" --K -1e-3
+check "--N" --N 1
+check "--strain" --strain 0
+check "--strain" --strain -2
+check "unknown" --frobnicate 3
+check "--out" --N 100 --out-not-a-flag 1
+# an output path that cannot be written
+msg=$("$bin" run --quiet --N 100 --strain 0.1 --out /nonexistent-dir/x.json 2>&1 >/dev/null)
+rc=$?
+if [ "$rc" -ne 2 ] || ! printf '%s' "$msg" | grep -q -- "--out"; then
+  echo "FAIL: unwritable --out -> rc=$rc msg=[$msg]"
+  fail=1
+else
+  echo "ok: unwritable --out -> $msg"
+fi
+[ "$fail" -eq 0 ] && echo "cli bad input: all refused as documented"
+exit $fail
