@@ -1,6 +1,8 @@
 // grainflow command line: `run` one state point, `bench` the time-step loop.
 #include <CLI/CLI.hpp>
+#include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -144,6 +146,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunFlags run_flags;
+  run_flags.spec.strain = 15.0;  // the paper samples 15 strain units
+  run_flags.spec.threads = std::max(1, omp_get_num_procs());
   CLI::App* run = app.add_subcommand("run", "simulate one (I, K) state point and write its JSON record");
   add_state_point_flags(*run, run_flags);
   run->add_option("--strain", run_flags.spec.strain, "sheared strain units, in (0, 1e7]")->capture_default_str();

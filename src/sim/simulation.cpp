@@ -108,7 +108,9 @@ void Simulation::compute_forces() {
         // virial with the force on j (-F_i) and the branch vector r_j - r_i
         const double sxx = f.fn > 0.0 ? law.kn * r.dx * r.dx * r.dx * r.dx / dist2 : 0.0;
         const double syy = f.fn > 0.0 ? law.kn * r.dy * r.dy * r.dy * r.dy / dist2 : 0.0;
-        return {-fxi * r.dx, -fxi * r.dy, -fyi * r.dx, -fyi * r.dy, sxx, syy, 1.0, f.sliding ? 1.0 : 0.0};
+        // a contact counts once it bears force: an overlap whose clipped force is zero is parting
+        const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
+        return {-fxi * r.dx, -fxi * r.dy, -fyi * r.dx, -fyi * r.dy, sxx, syy, bearing, f.sliding ? bearing : 0.0};
       });
   const double inv_area = 1.0 / box_.area();
   summary_.contact = {sums[0] * inv_area, sums[1] * inv_area, sums[2] * inv_area, sums[3] * inv_area};

@@ -29,8 +29,8 @@ check "--K" --K -1e-3
 check "--N" --N 1
 check "--strain" --strain 0
 check "--strain" --strain -2
-check "unknown" --frobnicate 3
-check "--out" --N 100 --out-not-a-flag 1
+check "--frobnicate" --frobnicate 3
+check "--out-not-a-flag" --N 100 --out-not-a-flag 1
 # an output path that cannot be written
 msg=$("$bin" run --quiet --N 100 --strain 0.1 --out /nonexistent-dir/x.json 2>&1 >/dev/null)
 rc=$?

@@ -17,7 +17,7 @@ struct DisplacementSinceBuild {
   // displacement of each grain relative to the mean flow u = gammadot (y - Ly/2) e_x [d]
   std::vector<double> dx, dy;
   double strain = 0.0;        // gammadot * (t - t_build)
-  double log_dilation = 0.0;  // ln(Ly / Ly_build), summed signed
+  double log_dilation = 0.0;  // sum of |ln(L_new/L_old)| of both axes since the build (>= |ln(L/L_build)|)
 
   void reset(std::size_t n) {
     dx.assign(n, 0.0);

@@ -41,8 +41,8 @@ struct ForceSummary {
   Stress contact;             // contact part (virial / area)
   double stiffness_xx = 0.0;  // affine stiffness -d sigma_xx / d ln Lx from the contacts
   double stiffness_yy = 0.0;
-  double contacts = 0.0;      // pairs with overlap > 0
-  double sliding = 0.0;       // of those, at the Coulomb limit
+  double contacts = 0.0;      // pairs bearing force (overlap > 0 and f_n > 0)
+  double sliding = 0.0;       // of those, at the Coulomb limit this step
 };
 
 // Wall time spent in each stage of step() [s], for the benchmark's breakdown.

@@ -1,0 +1,106 @@
+#include "grainflow/neighbor/verlet_list.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "grainflow/core/random.hpp"
+#include "grainflow/neighbor/rebuild_criterion.hpp"
+
+using namespace grainflow;
+
+namespace {
+Particles random_disks(std::size_t n, double lx, double ly, Random& rng) {
+  Particles p;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.set_disk(i, 0.5 * rng.uniform(0.8, 1.2), 1.0);
+    p.x[i] = rng.uniform(0, lx);
+    p.y[i] = rng.uniform(0, ly);
+  }
+  return p;
+}
+
+// oracle independent of the box's minimum-image code: every explicit image
+std::set<std::pair<std::uint32_t, std::uint32_t>> oracle_pairs(const Particles& p, const LeesEdwardsBox& b,
+                                                               double skin) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j)
+      for (int k = -1; k <= 1; ++k)
+        for (int m = -2; m <= 2; ++m) {
+          const double dx = p.x[j] + k * b.shift() + m * b.lx() - p.x[i], dy = p.y[j] + k * b.ly() - p.y[i];
+          const double reach = p.radius[i] + p.radius[j] + skin;
+          if (dx * dx + dy * dy < reach * reach) out.insert({i, j});
+        }
+  return out;
+}
+
+std::set<std::pair<std::uint32_t, std::uint32_t>> list_pairs(const VerletList& l) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::size_t k = 0; k < l.pair_count(); ++k) out.insert({l.owner[k], l.partner[k]});
+  return out;
+}
+}  // namespace
+
+TEST(VerletList, EqualsBruteForceAtRandomStrainsAndShifts) {
+  Random rng(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    const double lx = rng.uniform(8, 25), ly = rng.uniform(8, 25);
+    LeesEdwardsBox box(lx, ly, 0.1);
+    box.set_shift(rng.uniform(0, 5) * lx);  // strains well past one full period of the shift
+    Particles p = random_disks(300, lx, ly, rng);
+    VerletList list;
+    list.build(p, box, 0.2, 2);
+    EXPECT_EQ(list_pairs(list), oracle_pairs(p, box, 0.2)) << "trial " << trial << " shift " << box.shift();
+    EXPECT_EQ(list.pair_count(), list_pairs(list).size()) << "duplicate pairs";
+  }
+}
+
+TEST(VerletList, BruteForceBuilderAgreesWithCellBuilder) {
+  Random rng(5);
+  LeesEdwardsBox box(15, 12, 0.3);
+  box.set_shift(6.1);
+  Particles p = random_disks(200, 15, 12, rng);
+  VerletList a, b;
+  a.build(p, box, 0.3, 1);
+  b.build_brute_force(p, box, 0.3);
+  EXPECT_EQ(a.partner, b.partner);
+  EXPECT_EQ(a.row_start, b.row_start);
+}
+
+TEST(VerletList, RowsAscendAndTransposeIndexesEveryPairOnce) {
+  Random rng(3);
+  LeesEdwardsBox box(12, 12, 0.0);
+  Particles p = random_disks(150, 12, 12, rng);
+  VerletList l;
+  l.build(p, box, 0.2, 1);
+  std::vector<int> seen(l.pair_count(), 0);
+  for (std::size_t j = 0; j < p.size(); ++j)
+    for (std::uint32_t m = l.col_start[j]; m < l.col_start[j + 1]; ++m) {
+      EXPECT_EQ(l.partner[l.col_pair[m]], j);
+      ++seen[l.col_pair[m]];
+    }
+  for (int s : seen) EXPECT_EQ(s, 1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = l.row_start[i]; k + 1 < l.row_start[i + 1]; ++k) EXPECT_LT(l.partner[k], l.partner[k + 1]);
+}
+
+TEST(VerletList, RefusesACellNarrowerThanTwiceThePairReach) {
+  Random rng(1);
+  LeesEdwardsBox box(2.0, 20.0, 0.0);
+  Particles p = random_disks(4, 2.0, 20.0, rng);
+  VerletList l;
+  EXPECT_ANY_THROW(l.build(p, box, 0.2, 1));
+}
+
+TEST(RebuildCriterion, CountsDisplacementShearAndDilation) {
+  // skin 0.2, longest contact 2.4
+  EXPECT_FALSE(list_is_stale(0.09, 0.0, 0.0, 2.4, 0.2));
+  EXPECT_TRUE(list_is_stale(0.1, 0.0, 0.0, 2.4, 0.2));
+  // pure shear: 0.2 / 2.4 of strain spends the skin through the mean flow alone
+  EXPECT_FALSE(list_is_stale(0.0, 0.08, 0.0, 2.4, 0.2));
+  EXPECT_TRUE(list_is_stale(0.0, 0.084, 0.0, 2.4, 0.2));
+  EXPECT_TRUE(list_is_stale(0.0, 0.0, 0.08, 2.4, 0.2));
+}

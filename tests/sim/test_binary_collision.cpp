@@ -1,0 +1,84 @@
+// A head-on binary collision: the clipped spring-dashpot must give the prescribed restitution
+// and its analytic contact duration, whatever the masses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grainflow/sim/simulation.hpp"
+
+using namespace grainflow;
+
+namespace {
+struct Outcome {
+  double restitution, duration, expected_duration;
+  bool ever_attractive;
+};
+
+Outcome collide(double r1, double r2, double e, double nc) {
+  Particles p;
+  p.resize(2);
+  p.set_disk(0, r1, 1.0);
+  p.set_disk(1, r2, 1.0);
+  p.x = {8.0, 8.0 + r1 + r2 + 1e-3};
+  p.y = {10.0, 10.0};
+  p.vx = {0.5, -0.3};  // closing speed 0.8 along n = +x
+  SimParams sp;
+  sp.contact.softness = 1e-3;
+  sp.contact.restitution = e;
+  sp.contact.friction = 0.5;
+  sp.steps_per_collision = nc;
+  sp.control = CellControl::Fixed;
+  Simulation sim(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+  const double v0 = sim.particles().vx[0] - sim.particles().vx[1];
+  int force_steps = 0;
+  bool attractive = false, touched = false;
+  for (int s = 0; s < 100000; ++s) {
+    sim.step();
+    const double fx0 = sim.particles().fx[0];  // force on grain 0 from 1: repulsive is -x
+    if (fx0 > 0.0) attractive = true;
+    if (fx0 < 0.0) {
+      ++force_steps;
+      touched = true;
+    } else if (touched) {
+      break;
+    }
+  }
+  const double v1 = sim.particles().vx[0] - sim.particles().vx[1];
+  const double m1 = sim.particles().mass(0), m2 = sim.particles().mass(1);
+  return {-v1 / v0, force_steps * sim.dt(), sim.law().contact_duration(m1 * m2 / (m1 + m2)), attractive};
+}
+}  // namespace
+
+TEST(BinaryCollision, RestitutionIsPrescribedForEveryMassRatio) {
+  for (auto [r1, r2] : {std::pair{0.5, 0.5}, {0.4, 0.6}, {0.6, 0.2}, {0.5, 0.1}}) {
+    for (double e : {0.5, 0.9}) {
+      const Outcome o = collide(r1, r2, e, 100.0);
+      EXPECT_NEAR(o.restitution, e, 1e-3) << "radii " << r1 << ", " << r2 << " e " << e;
+      EXPECT_FALSE(o.ever_attractive);
+    }
+  }
+}
+
+TEST(BinaryCollision, RestitutionConvergesWithTheTimeStep) {
+  // velocity Verlet with the half-step velocity in the dashpot (as LAMMPS): at the default
+  // n_c = 50 the error of e = 0.5 is about 0.3%, and it shrinks with finer steps
+  const double err50 = std::abs(collide(0.5, 0.5, 0.5, 50.0).restitution - 0.5);
+  const double err200 = std::abs(collide(0.5, 0.5, 0.5, 200.0).restitution - 0.5);
+  const double err1000 = std::abs(collide(0.5, 0.5, 0.5, 1000.0).restitution - 0.5);
+  EXPECT_LT(err50, 4e-3);
+  EXPECT_LT(err200, err50);
+  EXPECT_LT(err1000, 2e-4);
+}
+
+TEST(BinaryCollision, ContactLastsTheAnalyticDurationOfTheClippedLaw) {
+  for (auto [r1, r2] : {std::pair{0.5, 0.5}, {0.4, 0.6}, {0.6, 0.2}, {0.5, 0.1}}) {
+    const Outcome o = collide(r1, r2, 0.5, 1000.0);  // fine steps resolve the duration to 0.1%
+    EXPECT_NEAR(o.duration / o.expected_duration, 1.0, 0.01) << "radii " << r1 << ", " << r2;
+    EXPECT_NEAR(o.restitution, 0.5, 1e-3);
+  }
+}
+
+TEST(BinaryCollision, ElasticCollisionReturnsTheApproachSpeed) {
+  const Outcome o = collide(0.5, 0.45, 1.0, 50.0);
+  EXPECT_NEAR(o.restitution, 1.0, 1e-3);
+}

@@ -1,0 +1,30 @@
+// The same seed gives bitwise the same trajectory on 1 and 2 threads: pair forces live in
+// per-pair slots gathered in a fixed order, and reductions add fixed chunks in order.
+#include <gtest/gtest.h>
+
+#include "grainflow/sim/shear_run.hpp"
+
+using namespace grainflow;
+
+namespace {
+Particles sheared_state(int threads) {
+  ShearRunSpec s;
+  s.inertial_number = 0.1;
+  s.n = 1200;
+  s.threads = threads;
+  s.seed = 8;
+  nlohmann::json prep;
+  auto sim = prepare_shear(s, prep);
+  sim->run_steps(3000);
+  return sim->particles();
+}
+}  // namespace
+
+TEST(ThreadDeterminism, OneAndTwoThreadsGiveTheSameTrajectory) {
+  const Particles a = sheared_state(1), b = sheared_state(2);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.omega, b.omega);
+}
