@@ -51,7 +51,42 @@ void Simulation::refresh() {
   kinetic_ = kinetic_stress();
 }
 
+// Grains close in space are put close in memory (row-major order of list-sized cells), so the
+// pair loop reads its neighbours from cache. The springs follow their grains.
+void Simulation::sort_grains() {
+  const std::size_t n = p_.size();
+  const double reach = list_reach(p_, params_.skin);
+  const int nx = std::max(1, static_cast<int>(box_.lx() / reach));
+  const int ny = std::max(1, static_cast<int>(box_.ly() / reach));
+  std::vector<std::uint32_t> key(n), order(n), new_of_old(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = std::min(nx - 1, static_cast<int>(p_.x[i] / box_.lx() * nx));
+    const int cy = std::min(ny - 1, static_cast<int>(p_.y[i] / box_.ly() * ny));
+    // serpentine rows keep the end of one row next to the start of the next
+    key[i] = static_cast<std::uint32_t>(cy * nx + (cy % 2 == 0 ? cx : nx - 1 - cx));
+  }
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+
+  // springs keyed by the grains' new slots
+  std::vector<std::uint32_t> a, b;
+  std::vector<double> xi;
+  for (std::size_t k = 0; k < list_.pair_count(); ++k)
+    if (history_.xi[k] != 0.0) {
+      a.push_back(new_of_old[list_.owner[k]]);
+      b.push_back(new_of_old[list_.partner[k]]);
+      xi.push_back(history_.xi[k]);
+    }
+  p_.permute(order);
+  KeyedHistory keyed = keyed_history(n, a, b, xi);
+  list_.row_start = std::move(keyed.rows);
+  list_.partner = std::move(keyed.cols);
+  history_ = std::move(keyed.history);
+}
+
 void Simulation::rebuild_list() {
+  if (params_.sort_every_builds > 0 && list_builds_ % params_.sort_every_builds == 0) sort_grains();
   const std::vector<std::uint32_t> old_rows = list_.row_start, old_cols = list_.partner;
   list_.build(p_, box_, params_.skin, params_.threads);
   history_.carry_over(old_rows, old_cols, list_.row_start, list_.partner);
@@ -82,36 +117,50 @@ void Simulation::compute_forces() {
   double *pfx = pair_fx_.data(), *pfy = pair_fy_.data(), *pft = pair_ft_.data();
 
   // pair loop: one body per pair, its force kept in the pair's slot (no write conflicts)
-  const std::array<double, 8> sums =
-      chunked_sum<8>(n_pairs, params_.threads, partials8_, [=](std::size_t k) -> std::array<double, 8> {
-        const std::uint32_t i = owner[k], j = partner[k];
-        const ImageDisplacement r = box.minimum_image(x[j] - x[i], y[j] - y[i]);
-        const double dist2 = r.dx * r.dx + r.dy * r.dy;
-        const double reach = rad[i] + rad[j];
-        if (dist2 >= reach * reach) {  // apart: no force, the spring is forgotten
-          pfx[k] = pfy[k] = pft[k] = 0.0;
-          xi[k] = 0.0;
-          return {};
-        }
-        const double dist = std::sqrt(dist2);
-        // relative velocity of i with respect to j's image, including the Lees-Edwards jump
-        const double dvx = vx[i] - box.image_vx(vx[j], r.k);
-        const double dvy = vy[i] - vy[j];
-        const PairKinematics kin = pair_kinematics(r.dx, r.dy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
-        const ContactForce f = contact_force(law, gamma[k], kin, dt, xi[k]);
-        // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
-        const double fxi = -f.fn * kin.nx - f.ft * kin.ny;
-        const double fyi = -f.fn * kin.ny + f.ft * kin.nx;
-        pfx[k] = fxi;
-        pfy[k] = fyi;
-        pft[k] = f.ft;
-        // virial with the force on j (-F_i) and the branch vector r_j - r_i
-        const double sxx = f.fn > 0.0 ? law.kn * r.dx * r.dx * r.dx * r.dx / dist2 : 0.0;
-        const double syy = f.fn > 0.0 ? law.kn * r.dy * r.dy * r.dy * r.dy / dist2 : 0.0;
-        // a contact counts once it bears force: an overlap whose clipped force is zero is parting
-        const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
-        return {-fxi * r.dx, -fxi * r.dy, -fyi * r.dx, -fyi * r.dy, sxx, syy, bearing, f.sliding ? bearing : 0.0};
-      });
+  auto pair_range = [=](std::size_t lo, std::size_t hi) {
+    const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
+    const ContactLaw l = law;
+    const double h = dt;
+    std::array<double, 8> acc{};
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      const ImageDisplacement r = b.minimum_image(x[j] - x[i], y[j] - y[i]);
+      const double dist2 = r.dx * r.dx + r.dy * r.dy;
+      const double reach = rad[i] + rad[j];
+      if (dist2 >= reach * reach) {  // apart: no force, the spring is forgotten
+        pfx[k] = pfy[k] = pft[k] = 0.0;
+        xi[k] = 0.0;
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      // relative velocity of i with respect to j's image, including the Lees-Edwards jump
+      const double dvx = vx[i] - b.image_vx(vx[j], r.k);
+      const double dvy = vy[i] - vy[j];
+      const PairKinematics kin = pair_kinematics(r.dx, r.dy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
+      const ContactForce f = contact_force(l, gamma[k], kin, h, xi[k]);
+      // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
+      const double fxi = -f.fn * kin.nx - f.ft * kin.ny;
+      const double fyi = -f.fn * kin.ny + f.ft * kin.nx;
+      pfx[k] = fxi;
+      pfy[k] = fyi;
+      pft[k] = f.ft;
+      // virial with the force on j (-F_i) and the branch vector r_j - r_i; affine stiffness
+      // k_n r_a^4 / r^2 of a loaded contact; a contact counts once it bears force (an overlap
+      // whose clipped force is zero is parting)
+      const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
+      const double kn_over_r2 = bearing * l.kn / dist2;
+      acc[0] -= fxi * r.dx;
+      acc[1] -= fxi * r.dy;
+      acc[2] -= fyi * r.dx;
+      acc[3] -= fyi * r.dy;
+      acc[4] += kn_over_r2 * r.dx * r.dx * r.dx * r.dx;
+      acc[5] += kn_over_r2 * r.dy * r.dy * r.dy * r.dy;
+      acc[6] += bearing;
+      acc[7] += f.sliding ? bearing : 0.0;
+    }
+    return acc;
+  };
+  const std::array<double, 8> sums = chunked_sum<8>(n_pairs, params_.threads, partials8_, pair_range);
   const double inv_area = 1.0 / box_.area();
   summary_.contact = {sums[0] * inv_area, sums[1] * inv_area, sums[2] * inv_area, sums[3] * inv_area};
   summary_.stiffness_xx = sums[4] * inv_area;
@@ -149,12 +198,19 @@ void Simulation::compute_forces() {
 Stress Simulation::kinetic_stress() const {
   const double gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
   const Particles& p = p_;
-  const std::array<double, 3> k = chunked_sum<3>(p.size(), params_.threads, partials3_, [&](std::size_t i) {
-    const double m = 1.0 / p.inv_mass[i];
-    const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
-    const double uy = p.vy[i];
-    return std::array<double, 3>{m * ux * ux, m * ux * uy, m * uy * uy};
-  });
+  const std::array<double, 3> k =
+      chunked_sum<3>(p.size(), params_.threads, partials3_, [&](std::size_t lo, std::size_t hi) {
+        std::array<double, 3> acc{};
+        for (std::size_t i = lo; i < hi; ++i) {
+          const double m = 1.0 / p.inv_mass[i];
+          const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
+          const double uy = p.vy[i];
+          acc[0] += m * ux * ux;
+          acc[1] += m * ux * uy;
+          acc[2] += m * uy * uy;
+        }
+        return acc;
+      });
   const double inv_area = 1.0 / box_.area();
   return {k[0] * inv_area, k[1] * inv_area, k[1] * inv_area, k[2] * inv_area};
 }

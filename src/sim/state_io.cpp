@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <unistd.h>
 
 #include "grainflow/core/input_error.hpp"
@@ -27,6 +28,7 @@ nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_w
   std::vector<double> mass(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) mass[i] = p.mass(i);
   j["grains"]["mass"] = mass;
+  j["grains"]["id"] = p.id;
   // springs of the pairs in contact, keyed by (i, j)
   std::vector<std::uint32_t> pi, pj;
   std::vector<double> xi;
@@ -75,6 +77,12 @@ SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
     s.pair_i = j.at("contacts").at("i").get<std::vector<std::uint32_t>>();
     s.pair_j = j.at("contacts").at("j").get<std::vector<std::uint32_t>>();
     s.pair_xi = j.at("contacts").at("xi").get<std::vector<double>>();
+    if (s.pair_j.size() != s.pair_i.size() || s.pair_xi.size() != s.pair_i.size())
+      throw InputError("state", source + ": contact columns differ in length");
+    if (g.contains("id")) {
+      s.grains.id = g.at("id").get<std::vector<std::uint32_t>>();
+      if (s.grains.id.size() != n) throw InputError("state", source + ": grain columns differ in length");
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError("state", source + ": " + e.what());
   }
@@ -82,25 +90,14 @@ SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
 }
 
 void restore_history(Simulation& sim, const SavedState& s) {
-  // saved springs as a compressed-row list keyed like the live one, then carried over
-  const std::size_t n = sim.particles().size();
-  std::vector<std::uint32_t> rows(n + 1, 0), cols(s.pair_j.size());
-  std::vector<std::size_t> order(s.pair_i.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return s.pair_i[a] != s.pair_i[b] ? s.pair_i[a] < s.pair_i[b] : s.pair_j[a] < s.pair_j[b];
-  });
-  ContactHistory saved;
-  saved.xi.resize(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (s.pair_i[order[k]] >= n) throw InputError("state", "contact index out of range");
-    ++rows[s.pair_i[order[k]] + 1];
-    cols[k] = s.pair_j[order[k]];
-    saved.xi[k] = s.pair_xi[order[k]];
+  KeyedHistory saved;
+  try {
+    saved = keyed_history(sim.particles().size(), s.pair_i, s.pair_j, s.pair_xi);
+  } catch (const std::out_of_range& e) {
+    throw InputError("state", e.what());
   }
-  for (std::size_t i = 0; i < n; ++i) rows[i + 1] += rows[i];
-  saved.carry_over(rows, cols, sim.pairs().row_start, sim.pairs().partner);
-  sim.history_mut() = saved;
+  saved.history.carry_over(saved.rows, saved.cols, sim.pairs().row_start, sim.pairs().partner);
+  sim.history_mut() = saved.history;
 }
 
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& field) {

@@ -28,6 +28,7 @@ Outcome collide(double r1, double r2, double e, double nc) {
   sp.contact.friction = 0.5;
   sp.steps_per_collision = nc;
   sp.control = CellControl::Fixed;
+  sp.sort_every_builds = 0;  // keep grains 0 and 1 in their slots
   Simulation sim(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
   const double v0 = sim.particles().vx[0] - sim.particles().vx[1];
   int force_steps = 0;

@@ -35,6 +35,7 @@ TEST(BoundaryCrossing, ContactKeepsItsSpringAcrossTheBoundary) {
   sp.contact.friction = 10.0;  // stick: the spring records the sliding history
   sp.steps_per_collision = 200;
   sp.control = CellControl::Fixed;
+  sp.sort_every_builds = 0;  // keep grains 0 and 1 in their slots
   LeesEdwardsBox box(lx, ly, gd);
   box.set_shift(shift);
   Simulation sim(sp, p, box);

@@ -15,7 +15,8 @@ struct ImageDisplacement {
 class LeesEdwardsBox {
  public:
   LeesEdwardsBox() = default;
-  LeesEdwardsBox(double lx, double ly, double shear_rate) : lx_(lx), ly_(ly), shear_rate_(shear_rate) {}
+  LeesEdwardsBox(double lx, double ly, double shear_rate)
+      : lx_(lx), ly_(ly), inv_lx_(1.0 / lx), inv_ly_(1.0 / ly), shear_rate_(shear_rate) {}
 
   double lx() const { return lx_; }
   double ly() const { return ly_; }
@@ -30,6 +31,8 @@ class LeesEdwardsBox {
   void set_lengths(double lx, double ly) {
     lx_ = lx;
     ly_ = ly;
+    inv_lx_ = 1.0 / lx;
+    inv_ly_ = 1.0 / ly;
     shift_ = wrap_x(shift_);
   }
 
@@ -43,10 +46,12 @@ class LeesEdwardsBox {
 
   // Minimum image of r_j - r_i, with the image index it used.
   ImageDisplacement minimum_image(double dx, double dy) const {
-    const int k = static_cast<int>(-std::nearbyint(dy / ly_));
-    dy += k * ly_;
-    dx += k * shift_;
-    dx -= lx_ * std::nearbyint(dx / lx_);
+    // multiplications by the cached inverses: this runs for every pair at every step
+    const double kd = -std::nearbyint(dy * inv_ly_);
+    dy += kd * ly_;
+    dx += kd * shift_;
+    dx -= lx_ * std::nearbyint(dx * inv_lx_);
+    const int k = static_cast<int>(kd);
     return {dx, dy, k};
   }
 
@@ -71,6 +76,7 @@ class LeesEdwardsBox {
 
  private:
   double lx_ = 1.0, ly_ = 1.0;
+  double inv_lx_ = 1.0, inv_ly_ = 1.0;
   double shear_rate_ = 0.0;
   double shift_ = 0.0;  // [0, Lx)
 };

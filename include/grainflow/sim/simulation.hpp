@@ -27,6 +27,7 @@ struct SimParams {
   double steps_per_collision = 50.0;  // n_c: dt = t_c(smallest pair) / n_c
   double skin = 0.2;          // Verlet skin [d]
   CellControl control = CellControl::NormalStressY;
+  int sort_every_builds = 10;  // reorder grains along the cells every so many list builds (0: never)
   PressureControl pressure;   // target and response time
   int threads = 1;
 };
@@ -104,6 +105,7 @@ class Simulation {
 
  private:
   void rebuild_list();
+  void sort_grains();
   void compute_forces();
   CellRescale cell_rescale();
 

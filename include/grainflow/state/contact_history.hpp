@@ -2,6 +2,7 @@
 // Per-contact memory (the tangential spring) keyed by the pair (i, j), i < j, stored in the
 // order of a compressed-row pair list. Rebuilding the pair list carries the history over by
 // key, so a contact keeps its spring across neighbour-list rebuilds and boundary crossings.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -17,5 +18,15 @@ struct ContactHistory {
   void carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
                   const std::vector<std::uint32_t>& new_rows, const std::vector<std::uint32_t>& new_cols);
 };
+
+// Springs given as (i, j, xi) triplets in any order, put in compressed rows over n grains
+// (each pair stored with i < j; xi does not change sign when i and j swap, since the sliding
+// velocity (v_i - v_j).t + omega_i r_i + omega_j r_j is symmetric in the pair).
+struct KeyedHistory {
+  std::vector<std::uint32_t> rows, cols;
+  ContactHistory history;
+};
+KeyedHistory keyed_history(std::size_t n, const std::vector<std::uint32_t>& pi, const std::vector<std::uint32_t>& pj,
+                           const std::vector<double>& xi);
 
 }  // namespace grainflow

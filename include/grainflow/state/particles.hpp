@@ -1,6 +1,7 @@
 #pragma once
 // Particle fields as named columns (struct of arrays). Kernels take the columns they use.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace grainflow {
@@ -14,9 +15,13 @@ struct Particles {
   std::vector<double> fx, fy, torque;
   // radius [d], 1/mass [1/(rho d^2)], 1/moment of inertia
   std::vector<double> radius, inv_mass, inv_inertia;
+  // the grain's identity: storage order changes when grains are sorted in space
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
+  // reorder every column: new slot k holds the grain that was in slot order[k]
+  void permute(const std::vector<std::uint32_t>& order);
 
   // Disks of areal density rho: m = rho pi r^2, I = m r^2 / 2.
   void set_disk(std::size_t i, double r, double rho);
