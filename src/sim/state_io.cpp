@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -29,14 +30,14 @@ nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_w
   for (std::size_t i = 0; i < p.size(); ++i) mass[i] = p.mass(i);
   j["grains"]["mass"] = mass;
   j["grains"]["id"] = p.id;
-  // springs of the pairs in contact, keyed by (i, j)
+  // springs of the pairs in contact, keyed by the grains' ids (storage slots may change)
   std::vector<std::uint32_t> pi, pj;
   std::vector<double> xi;
   const VerletList& list = sim.pairs();
   for (std::size_t k = 0; k < list.pair_count(); ++k)
     if (sim.history().xi[k] != 0.0) {
-      pi.push_back(list.owner[k]);
-      pj.push_back(list.partner[k]);
+      pi.push_back(p.id[list.owner[k]]);
+      pj.push_back(p.id[list.partner[k]]);
       xi.push_back(sim.history().xi[k]);
     }
   j["contacts"] = {{"i", pi}, {"j", pj}, {"xi", xi}};
@@ -90,9 +91,20 @@ SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
 }
 
 void restore_history(Simulation& sim, const SavedState& s) {
+  // saved pairs name grains by id; the simulation may have sorted them into other slots
+  const Particles& p = sim.particles();
+  std::vector<std::uint32_t> slot_of_id(p.size(), UINT32_MAX);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.id[k] < p.size()) slot_of_id[p.id[k]] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> a(s.pair_i.size()), b(s.pair_j.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (s.pair_i[k] >= p.size() || s.pair_j[k] >= p.size()) throw InputError("state", "contact names an unknown grain");
+    a[k] = slot_of_id[s.pair_i[k]];
+    b[k] = slot_of_id[s.pair_j[k]];
+  }
   KeyedHistory saved;
   try {
-    saved = keyed_history(sim.particles().size(), s.pair_i, s.pair_j, s.pair_xi);
+    saved = keyed_history(p.size(), a, b, s.pair_xi);
   } catch (const std::out_of_range& e) {
     throw InputError("state", e.what());
   }

@@ -25,7 +25,7 @@ struct SavedState {
 };
 
 SavedState state_from_json(const nlohmann::json& j, const std::string& source);
-// Put the saved springs onto the pairs of the simulation's current list (by key (i, j)).
+// Put the saved springs onto the pairs of the simulation's current list (by grain ids).
 void restore_history(Simulation& sim, const SavedState& s);
 
 // Atomic text write; throws InputError(field, ...) naming the path on failure.

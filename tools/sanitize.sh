@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Build the tests with AddressSanitizer + UndefinedBehaviorSanitizer, or ThreadSanitizer, and
+# run them. Usage: tools/sanitize.sh [address|thread]   (default: address)
+# ThreadSanitizer needs an OpenMP runtime it understands: libgomp is not instrumented, so the
+# thread build uses clang with LLVM's libomp (Debian: clang, libomp-dev), built with TSan
+# annotations, which is the documented way to check OpenMP code for races.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kind=${1:-address}
+case $kind in
+  address)
+    BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
+      tools/setup.sh
+    export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+    ctest --test-dir build-asan --output-on-failure
+    ;;
+  thread)
+    for p in clang libomp-dev; do
+      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+        { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang libomp-dev >/dev/null; break; }
+    done
+    BUILD_DIR=build-tsan CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=thread" \
+      tools/setup.sh
+    export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+    # the multi-threaded tests: determinism, elastic gas, shear, neighbour list
+    ctest --test-dir build-tsan --output-on-failure -R "ThreadDeterminism|ElasticGas|VerletList|GrainSorting"
+    ;;
+  *) echo "usage: tools/sanitize.sh [address|thread]" >&2; exit 2 ;;
+esac
