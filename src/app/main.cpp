@@ -1,7 +1,7 @@
 // grainflow command line: `run` one state point, `bench` the time-step loop.
-#include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -41,12 +41,12 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--skin", s.skin, "Verlet skin [d], in (0, 2]")->capture_default_str();
   cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
   cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
-  cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")
-      ->capture_default_str();
+  cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")->capture_default_str();
   cmd.add_option("--pressure-response", s.response_strain,
                  "response time of the height control [strain units], in (0, 1000]")
       ->capture_default_str();
-  cmd.add_option("--prepared-in", s.prepared_in, "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
+  cmd.add_option("--prepared-in", s.prepared_in,
+                 "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
   cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");
   cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
 }
@@ -70,10 +70,12 @@ int run_command(RunFlags& f) {
   grainflow::write_file_atomically(f.out, result.dump(2) + "\n", "--out");
   if (!f.quiet) {
     const auto& o = result["observables"];
-    std::fprintf(stderr, "grainflow: wrote %s: mu_eff = %.4f +- %.4f, phi = %.4f, Z = %.3f, sigma_yy/P = %.4f, %.3g particle-steps/s\n",
-                 f.out.c_str(), o["mu_eff"]["value"].get<double>(), o["mu_eff"]["stderr"].get<double>(),
-                 o["phi"]["value"].get<double>(), o["Z"]["value"].get<double>(),
-                 o["sigma_yy_over_P"]["value"].get<double>(), result["particle_steps_per_s"].get<double>());
+    std::fprintf(
+        stderr,
+        "grainflow: wrote %s: mu_eff = %.4f +- %.4f, phi = %.4f, Z = %.3f, sigma_yy/P = %.4f, %.3g particle-steps/s\n",
+        f.out.c_str(), o["mu_eff"]["value"].get<double>(), o["mu_eff"]["stderr"].get<double>(),
+        o["phi"]["value"].get<double>(), o["Z"]["value"].get<double>(), o["sigma_yy_over_P"]["value"].get<double>(),
+        result["particle_steps_per_s"].get<double>());
   }
   return 0;
 }
@@ -107,10 +109,11 @@ int bench_command(RunFlags& f, const BenchFlags& b) {
     const auto& pt = sim->phase_times();
     const double per = 1e6 / static_cast<double>(b.steps);
     phases.push_back({{"wall_s", wall},
-                      {"us_per_step", {{"neighbor", pt.neighbor * per},
-                                       {"forces", pt.forces * per},
-                                       {"integrate", pt.integrate * per},
-                                       {"pressure", pt.pressure * per}}},
+                      {"us_per_step",
+                       {{"neighbor", pt.neighbor * per},
+                        {"forces", pt.forces * per},
+                        {"integrate", pt.integrate * per},
+                        {"pressure", pt.pressure * per}}},
                       {"list_builds", sim->list_builds() - builds0}});
   }
   std::vector<double> sorted = rates;

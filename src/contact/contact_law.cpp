@@ -27,8 +27,8 @@ double clipped_restitution(double zeta) {
 
 double damping_ratio_for_restitution(double e) {
   if (!(e >= kMinRestitution && e <= 1.0))
-    throw InputError("restitution", "must be in [" + std::to_string(kMinRestitution) + ", 1] (got " +
-                                        std::to_string(e) + ")");
+    throw InputError("restitution",
+                     "must be in [" + std::to_string(kMinRestitution) + ", 1] (got " + std::to_string(e) + ")");
   if (e == 1.0) return 0.0;
   double lo = 0.0, hi = 0.999999;  // clipped_restitution decreases monotonically in zeta
   for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {

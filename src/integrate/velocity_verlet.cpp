@@ -23,8 +23,8 @@ void kick(Particles& p, double h, int threads) {
   }
 }
 
-double drift(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale,
-             double dt, DisplacementSinceBuild& moved, int threads) {
+double drift(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale, double dt,
+             DisplacementSinceBuild& moved, int threads) {
   const long long n = static_cast<long long>(p.size());
   const double gd = old_box.shear_rate();
   const double y_mid = 0.5 * old_box.ly();

@@ -11,8 +11,7 @@ namespace grainflow {
 
 RandomGas random_gas(const PackingSpec& spec, double density) {
   if (spec.n < 2) throw InputError("N", "must be >= 2 (got " + std::to_string(spec.n) + ")");
-  if (!(spec.d_min > 0.0 && spec.d_max >= spec.d_min))
-    throw InputError("diameters", "need 0 < d_min <= d_max");
+  if (!(spec.d_min > 0.0 && spec.d_max >= spec.d_min)) throw InputError("diameters", "need 0 < d_min <= d_max");
   if (!(spec.initial_fraction > 0.05 && spec.initial_fraction <= 0.5))
     throw InputError("initial-fraction", "must be in (0.05, 0.5]");
   Random rng(spec.seed);

@@ -1,9 +1,9 @@
 #include "grainflow/sim/shear_run.hpp"
 
 #include <chrono>
-#include <memory>
 #include <cmath>
 #include <ctime>
+#include <memory>
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
@@ -42,9 +42,14 @@ nlohmann::json estimate_json(const std::vector<double>& series) {
 
 // what a prepared packing depends on: reuse is refused if any differs
 nlohmann::json packing_key(const ShearRunSpec& s) {
-  return {{"N", s.n},           {"K", s.softness},       {"seed", s.seed},
-          {"restitution", s.restitution}, {"friction", s.friction}, {"kt_over_kn", s.kt_over_kn},
-          {"nc", s.steps_per_collision},  {"skin", s.skin}};
+  return {{"N", s.n},
+          {"K", s.softness},
+          {"seed", s.seed},
+          {"restitution", s.restitution},
+          {"friction", s.friction},
+          {"kt_over_kn", s.kt_over_kn},
+          {"nc", s.steps_per_collision},
+          {"skin", s.skin}};
 }
 
 }  // namespace
@@ -54,7 +59,8 @@ void ShearRunSpec::validate() const {
   require_range("K", softness, 0.0, 0.1, true);
   if (n < 2 || n > 10000000) throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(n) + ")");
   require_range("strain", strain, 0.0, 1e7, true, "strain units");
-  if (threads < 1 || threads > 1024) throw InputError("--threads", "must be in [1, 1024] (got " + std::to_string(threads) + ")");
+  if (threads < 1 || threads > 1024)
+    throw InputError("--threads", "must be in [1, 1024] (got " + std::to_string(threads) + ")");
   require_range("nc", steps_per_collision, 5.0, 1e5, false, "steps per collision");
   require_range("skin", skin, 0.0, 2.0, true, "[d]");
   require_range("e", restitution, kMinRestitution, 1.0, false);
@@ -137,7 +143,8 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   const double dt = sim->dt();
   const auto steps_per_sample =
       std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(1.0 / (spec.samples_per_strain * gd * dt))));
-  const auto n_samples = static_cast<std::int64_t>(std::ceil(spec.strain / (gd * dt * static_cast<double>(steps_per_sample))));
+  const auto n_samples =
+      static_cast<std::int64_t>(std::ceil(spec.strain / (gd * dt * static_cast<double>(steps_per_sample))));
   std::vector<double> s_strain, s_syy, s_sxy, s_sxx, s_mu, s_phi, s_z, s_slide;
   VelocityProfile profile(spec.profile_bins);
   double ly_sum = 0.0;
@@ -200,8 +207,8 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"damping_ratio", sim->law().zeta},
                        {"kn", sim->law().kn},
                        {"kt", sim->law().kt}};
-  out["provenance"] = {{"version", kVersion}, {"commit", kGitCommit}, {"seed", spec.seed},
-                       {"threads", spec.threads}, {"date", utc_now()}, {"compiler", __VERSION__}};
+  out["provenance"] = {{"version", kVersion},     {"commit", kGitCommit}, {"seed", spec.seed},
+                       {"threads", spec.threads}, {"date", utc_now()},    {"compiler", __VERSION__}};
   out["preparation"] = prep_json;
   out["steps"] = shear_steps;
   out["wall_s"] = wall;

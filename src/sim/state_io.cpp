@@ -1,5 +1,7 @@
 #include "grainflow/sim/state_io.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -8,7 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "grainflow/core/input_error.hpp"
 
@@ -22,9 +23,16 @@ nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_w
   j["time"] = sim.time();
   j["steps"] = sim.steps();
   j["strain"] = sim.strain();
-  j["box"] = {{"lx", sim.box().lx()}, {"ly", sim.box().ly()}, {"shift", sim.box().shift()},
+  j["box"] = {{"lx", sim.box().lx()},
+              {"ly", sim.box().ly()},
+              {"shift", sim.box().shift()},
               {"shear_rate", sim.box().shear_rate()}};
-  j["grains"] = {{"x", p.x}, {"y", p.y}, {"vx", p.vx}, {"vy", p.vy}, {"omega", p.omega}, {"radius", p.radius},
+  j["grains"] = {{"x", p.x},
+                 {"y", p.y},
+                 {"vx", p.vx},
+                 {"vy", p.vy},
+                 {"omega", p.omega},
+                 {"radius", p.radius},
                  {"mass", std::vector<double>()}};
   std::vector<double> mass(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) mass[i] = p.mass(i);
@@ -116,8 +124,8 @@ void write_file_atomically(const std::string& path, const std::string& text, con
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw InputError(field, "cannot write " + path + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
+  const bool ok =
+      std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;

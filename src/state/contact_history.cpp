@@ -6,8 +6,7 @@
 
 namespace grainflow {
 
-void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows,
-                                const std::vector<std::uint32_t>& old_cols,
+void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
                                 const std::vector<std::uint32_t>& new_rows,
                                 const std::vector<std::uint32_t>& new_cols) {
   std::vector<double> next(new_cols.size(), 0.0);

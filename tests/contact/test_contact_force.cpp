@@ -1,8 +1,8 @@
-#include "grainflow/contact/contact_force.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "grainflow/contact/contact_force.hpp"
 
 using namespace grainflow;
 

@@ -1,9 +1,8 @@
-#include "grainflow/contact/contact_law.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "grainflow/contact/contact_law.hpp"
 #include "grainflow/core/input_error.hpp"
 
 using namespace grainflow;

@@ -1,6 +1,6 @@
-#include "grainflow/core/random.hpp"
-
 #include <gtest/gtest.h>
+
+#include "grainflow/core/random.hpp"
 
 using namespace grainflow;
 

@@ -1,10 +1,9 @@
-#include "grainflow/geometry/lees_edwards_box.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "grainflow/core/random.hpp"
+#include "grainflow/geometry/lees_edwards_box.hpp"
 
 using namespace grainflow;
 

@@ -1,6 +1,6 @@
-#include "grainflow/integrate/pressure_control.hpp"
-
 #include <gtest/gtest.h>
+
+#include "grainflow/integrate/pressure_control.hpp"
 
 using namespace grainflow;
 

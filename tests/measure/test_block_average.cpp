@@ -1,10 +1,9 @@
-#include "grainflow/measure/block_average.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "grainflow/core/random.hpp"
+#include "grainflow/measure/block_average.hpp"
 #include "grainflow/measure/steady_state.hpp"
 
 using namespace grainflow;

@@ -1,5 +1,3 @@
-#include "grainflow/neighbor/verlet_list.hpp"
-
 #include <gtest/gtest.h>
 
 #include <set>
@@ -7,6 +5,7 @@
 
 #include "grainflow/core/random.hpp"
 #include "grainflow/neighbor/rebuild_criterion.hpp"
+#include "grainflow/neighbor/verlet_list.hpp"
 
 using namespace grainflow;
 

@@ -1,6 +1,6 @@
-#include "grainflow/state/contact_history.hpp"
-
 #include <gtest/gtest.h>
+
+#include "grainflow/state/contact_history.hpp"
 
 using namespace grainflow;
 

@@ -17,8 +17,8 @@ struct PairKinematics {
 };
 
 // (dx, dy) = r_j - r_i (the image of j); (dvx, dvy) = v_i - v_j(image). Call only in contact.
-inline PairKinematics pair_kinematics(double dx, double dy, double dist, double ri, double rj, double dvx,
-                                      double dvy, double omega_i, double omega_j) {
+inline PairKinematics pair_kinematics(double dx, double dy, double dist, double ri, double rj, double dvx, double dvy,
+                                      double omega_i, double omega_j) {
   PairKinematics k;
   const double inv = 1.0 / dist;
   k.nx = dx * inv;

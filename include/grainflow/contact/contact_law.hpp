@@ -6,12 +6,12 @@
 namespace grainflow {
 
 struct ContactSpec {
-  double softness = 1e-3;     // K = P d / k_n
-  double restitution = 0.5;   // e, normal coefficient of restitution of a binary collision
-  double friction = 0.5;      // mu, Coulomb coefficient
-  double kt_over_kn = 0.5;    // tangential to normal stiffness ratio
-  double pressure = 1.0;      // P, sets k_n = P d / K
-  double diameter = 1.0;      // d, mean diameter
+  double softness = 1e-3;    // K = P d / k_n
+  double restitution = 0.5;  // e, normal coefficient of restitution of a binary collision
+  double friction = 0.5;     // mu, Coulomb coefficient
+  double kt_over_kn = 0.5;   // tangential to normal stiffness ratio
+  double pressure = 1.0;     // P, sets k_n = P d / K
+  double diameter = 1.0;     // d, mean diameter
 };
 
 struct ContactLaw {

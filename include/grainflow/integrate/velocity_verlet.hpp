@@ -19,7 +19,7 @@ struct CellRescale {
 // x += dt v, then the affine rescale, then the wrap into `box` (already updated to the new
 // lengths and shift). `old_box` gives the mean flow used for the non-affine displacement.
 // Returns the largest non-affine displacement since the last list build [d].
-double drift(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale,
-             double dt, DisplacementSinceBuild& moved, int threads);
+double drift(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale, double dt,
+             DisplacementSinceBuild& moved, int threads);
 
 }  // namespace grainflow

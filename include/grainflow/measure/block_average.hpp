@@ -11,9 +11,9 @@ namespace grainflow {
 
 struct BlockEstimate {
   double mean = 0.0;
-  double stderr_ = 0.0;     // standard error of the mean
+  double stderr_ = 0.0;      // standard error of the mean
   double n_effective = 0.0;  // variance / stderr^2: effectively independent samples
-  int level = 0;            // blocking level used (blocks of 2^level samples)
+  int level = 0;             // blocking level used (blocks of 2^level samples)
   std::size_t samples = 0;
 };
 

@@ -27,11 +27,11 @@ struct DisplacementSinceBuild {
   }
 };
 
-inline bool list_is_stale(double max_nonaffine_displacement, double strain, double log_dilation,
-                          double longest_contact, double skin) {
+inline bool list_is_stale(double max_nonaffine_displacement, double strain, double log_dilation, double longest_contact,
+                          double skin) {
   const double d = max_nonaffine_displacement;
-  const double drift = 2.0 * d + std::abs(strain) * (longest_contact + 2.0 * d) +
-                       std::abs(log_dilation) * (longest_contact + skin);
+  const double drift =
+      2.0 * d + std::abs(strain) * (longest_contact + 2.0 * d) + std::abs(log_dilation) * (longest_contact + skin);
   return drift >= skin;
 }
 

@@ -22,7 +22,7 @@ struct RandomGas {
 RandomGas random_gas(const PackingSpec& spec, double density);
 
 struct CompressionReport {
-  double time = 0.0;        // [t_i]
+  double time = 0.0;  // [t_i]
   std::int64_t steps = 0;
   double solid_fraction = 0.0;
   double sigma_xx_over_P = 0.0, sigma_yy_over_P = 0.0;  // averaged over the last check window

@@ -4,9 +4,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "grainflow/sim/simulation.hpp"
 
@@ -24,8 +23,8 @@ struct ShearRunSpec {
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;
-  double response_strain = 1.0;       // pressure-control response time, in strain units
-  double samples_per_strain = 20.0;   // the paper: 300 samples over 15 strain units
+  double response_strain = 1.0;      // pressure-control response time, in strain units
+  double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units
   std::size_t profile_bins = 10;
   std::string prepared_in, prepared_out;  // reuse / save the compressed packing
 

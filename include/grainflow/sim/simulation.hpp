@@ -23,12 +23,12 @@ enum class CellControl { Fixed, NormalStressY, IsotropicXY };
 
 struct SimParams {
   ContactSpec contact;
-  double density = 1.0;       // rho, areal [mass/d^2]
+  double density = 1.0;               // rho, areal [mass/d^2]
   double steps_per_collision = 50.0;  // n_c: dt = t_c(smallest pair) / n_c
-  double skin = 0.2;          // Verlet skin [d]
+  double skin = 0.2;                  // Verlet skin [d]
   CellControl control = CellControl::NormalStressY;
   int sort_every_builds = 10;  // reorder grains along the cells every so many list builds (0: never)
-  PressureControl pressure;   // target and response time
+  PressureControl pressure;    // target and response time
   int threads = 1;
 };
 
@@ -42,8 +42,8 @@ struct ForceSummary {
   Stress contact;             // contact part (virial / area)
   double stiffness_xx = 0.0;  // affine stiffness -d sigma_xx / d ln Lx from the contacts
   double stiffness_yy = 0.0;
-  double contacts = 0.0;      // pairs bearing force (overlap > 0 and f_n > 0)
-  double sliding = 0.0;       // of those, at the Coulomb limit this step
+  double contacts = 0.0;  // pairs bearing force (overlap > 0 and f_n > 0)
+  double sliding = 0.0;   // of those, at the Coulomb limit this step
 };
 
 // Wall time spent in each stage of step() [s], for the benchmark's breakdown.

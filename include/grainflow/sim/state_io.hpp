@@ -2,9 +2,8 @@
 // A saved state (a prepared packing, later a checkpoint): grains, cell, contact springs and
 // the parameters it was made with, as JSON. Files are written atomically (temporary file,
 // flush, rename), so a crash never leaves a half-written state.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "grainflow/sim/simulation.hpp"
 
