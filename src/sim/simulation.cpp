@@ -47,7 +47,7 @@ Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
 
 void Simulation::refresh() {
   rebuild_list();
-  compute_forces();
+  compute_forces(0.0);  // the forces of the present state: the springs do not advance
   kinetic_ = kinetic_stress();
 }
 
@@ -103,9 +103,9 @@ void Simulation::rebuild_list() {
   ++list_builds_;
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double spring_dt) {
   const std::size_t n_pairs = list_.pair_count();
-  const double dt = dt_;
+  const double dt = spring_dt;
   const ContactLaw law = law_;
   const LeesEdwardsBox box = box_;
   const std::uint32_t* owner = list_.owner.data();
@@ -279,8 +279,8 @@ void Simulation::step() {
   if (list_is_stale(d_max, moved_.strain, moved_.log_dilation, longest_contact_, params_.skin)) rebuild_list();
   lap(pt.neighbor);
 
-  // 5. forces at t + dt (with the contact stress and stiffness)
-  compute_forces();
+  // 5. forces at t + dt (with the contact stress and stiffness); springs advance by v_t dt
+  compute_forces(dt_);
   lap(pt.forces);
 
   // 6. second half kick

@@ -2,7 +2,9 @@
 // trajectory and keeps its contact springs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "grainflow/sim/shear_run.hpp"
 #include "grainflow/sim/state_io.hpp"
@@ -48,4 +50,42 @@ TEST(GrainSorting, EveryGrainFollowsTheSameTrajectoryWhenSorted) {
     EXPECT_NEAR(sorted.y[i], unsorted.y[i], 1e-8);
     EXPECT_NEAR(sorted.omega[i], unsorted.omega[i], 1e-6);
   }
+}
+
+namespace {
+// forces and springs named by grain ids, independent of storage order
+std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> springs_by_id(const Simulation& sim) {
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> out;
+  const VerletList& l = sim.pairs();
+  const auto& id = sim.particles().id;
+  for (std::size_t k = 0; k < l.pair_count(); ++k)
+    if (sim.history().xi[k] != 0.0)
+      out.emplace_back(std::min(id[l.owner[k]], id[l.partner[k]]), std::max(id[l.owner[k]], id[l.partner[k]]),
+                       sim.history().xi[k]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+std::vector<double> fx_by_id(const Simulation& sim) {
+  std::vector<double> out(sim.particles().size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[sim.particles().id[k]] = sim.particles().fx[k];
+  return out;
+}
+}  // namespace
+
+TEST(Refresh, IsIdempotentForForcesAndSprings) {
+  ShearRunSpec s;
+  s.inertial_number = 0.1;
+  s.n = 500;
+  s.seed = 2;
+  nlohmann::json prep;
+  auto sim = prepare_shear(s, prep);
+  sim->run_steps(500);
+  sim->refresh();
+  const auto fx = fx_by_id(*sim);
+  const auto springs = springs_by_id(*sim);
+  ASSERT_GT(springs.size(), 100u);
+  sim->refresh();  // a second evaluation of the same state changes nothing
+  const auto fx2 = fx_by_id(*sim);
+  for (std::size_t i = 0; i < fx.size(); ++i) EXPECT_NEAR(fx2[i], fx[i], 1e-12 * (1 + std::abs(fx[i])));
+  EXPECT_EQ(springs_by_id(*sim), springs);
 }

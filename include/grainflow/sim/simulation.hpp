@@ -100,13 +100,15 @@ class Simulation {
   }
   void set_shift(double s) { box_.set_shift(s); }
 
-  // force a rebuild (after the state was changed from outside) and re-evaluate the forces
+  // force a rebuild (after the state was changed from outside) and re-evaluate the forces of
+  // the present state; idempotent: the springs are not advanced
   void refresh();
 
  private:
   void rebuild_list();
   void sort_grains();
-  void compute_forces();
+  // pair forces; each spring advances by v_t spring_dt (0: evaluate without advancing)
+  void compute_forces(double spring_dt);
   CellRescale cell_rescale();
 
   SimParams params_;
