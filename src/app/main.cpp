@@ -66,16 +66,24 @@ grainflow::Progress progress_for(const RunFlags& f) {
 int run_command(RunFlags& f) {
   finish_spec(f);
   grainflow::require_writable(f.out, "--out");  // refuse before any work, leave nothing behind
-  const nlohmann::json result = grainflow::run_shear(f.spec, progress_for(f));
+  const nlohmann::json result = grainflow::run_replicas(f.spec, progress_for(f));
   grainflow::write_file_atomically(f.out, result.dump(2) + "\n", "--out");
   if (!f.quiet) {
     const auto& o = result["observables"];
-    std::fprintf(
-        stderr,
-        "grainflow: wrote %s: mu_eff = %.4f +- %.4f, phi = %.4f, Z = %.3f, sigma_yy/P = %.4f, %.3g particle-steps/s\n",
-        f.out.c_str(), o["mu_eff"]["value"].get<double>(), o["mu_eff"]["stderr"].get<double>(),
-        o["phi"]["value"].get<double>(), o["Z"]["value"].get<double>(), o["sigma_yy_over_P"]["value"].get<double>(),
-        result["particle_steps_per_s"].get<double>());
+    std::string line;
+    for (const char* k : {"F", "dv_over_gd", "A", "Psi_gd", "mu_eff", "phi", "Z", "sigma_yy_over_P"}) {
+      const auto& e = o[k];
+      char buf[96];
+      if (e["value"].is_null())
+        std::snprintf(buf, sizeof buf, " %s = n/a", k);
+      else if (e["stderr"].is_null())
+        std::snprintf(buf, sizeof buf, " %s = %.4g", k, e["value"].get<double>());
+      else
+        std::snprintf(buf, sizeof buf, " %s = %.4g +- %.2g", k, e["value"].get<double>(), e["stderr"].get<double>());
+      line += buf;
+    }
+    std::fprintf(stderr, "grainflow: wrote %s:%s; %.3g particle-steps/s\n", f.out.c_str(), line.c_str(),
+                 result["particle_steps_per_s"].get<double>());
   }
   return 0;
 }
@@ -158,6 +166,17 @@ int main(int argc, char** argv) {
                   "samples per strain unit (the paper: 20), in (0, 1e4]")
       ->capture_default_str();
   run->add_option("--out", run_flags.out, "output JSON path")->capture_default_str();
+  run->add_option("--target-error", run_flags.spec.target_error,
+                  "stop once F, dv_over_gd, A and Psi_gd have relative errors below this, in (0, 1]; "
+                  "0: run exactly --strain")
+      ->capture_default_str();
+  run->add_option("--min-strain", run_flags.spec.min_strain, "with --target-error: strain run at least")
+      ->capture_default_str();
+  run->add_option("--max-strain", run_flags.spec.max_strain, "with --target-error: strain run at most")
+      ->capture_default_str();
+  run->add_option("--replicas", run_flags.spec.replicas,
+                  "independent seeds seed, seed+1, ... averaged; their scatter is the error, in [1, 1000]")
+      ->capture_default_str();
 
   RunFlags bench_flags;
   BenchFlags bench_opts;

@@ -14,6 +14,13 @@ void VelocityProfile::accumulate(const Particles& p, double ly) {
   }
 }
 
+void VelocityProfile::merge(const VelocityProfile& o) {
+  for (std::size_t b = 0; b < sum_.size() && b < o.sum_.size(); ++b) {
+    sum_[b] += o.sum_[b];
+    count_[b] += o.count_[b];
+  }
+}
+
 std::vector<double> VelocityProfile::mean_vx() const {
   std::vector<double> m(sum_.size(), 0.0);
   for (std::size_t b = 0; b < m.size(); ++b) m[b] = count_[b] > 0 ? sum_[b] / count_[b] : 0.0;

@@ -8,9 +8,7 @@
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/version.hpp"
-#include "grainflow/measure/block_average.hpp"
-#include "grainflow/measure/steady_state.hpp"
-#include "grainflow/measure/velocity_profile.hpp"
+#include "grainflow/sim/flow_measurement.hpp"
 #include "grainflow/sim/preparation.hpp"
 #include "grainflow/sim/state_io.hpp"
 
@@ -33,11 +31,6 @@ std::string utc_now() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
-}
-
-nlohmann::json estimate_json(const std::vector<double>& series) {
-  const BlockEstimate b = block_average(series);
-  return {{"value", b.mean}, {"stderr", b.stderr_}, {"n_eff", b.n_effective}};
 }
 
 // what a prepared packing depends on: reuse is refused if any differs
@@ -68,6 +61,11 @@ void ShearRunSpec::validate() const {
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
   require_range("samples-per-strain", samples_per_strain, 0.0, 1e4, true);
+  if (target_error != 0.0) {
+    require_range("target-error", target_error, 0.0, 1.0, true);
+    require_range("min-strain", min_strain, 0.0, 1e7, true, "strain units");
+    require_range("max-strain", max_strain, min_strain, 1e7, false, "strain units (>= --min-strain)");
+  }
   if (profile_bins < 2 || profile_bins > 1000) throw InputError("--profile-bins", "must be in [2, 1000]");
 }
 
@@ -139,51 +137,39 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   nlohmann::json prep_json;
   std::unique_ptr<Simulation> sim = prepare_shear(spec, prep_json, progress);
 
-  // shear: samples at evenly spaced strains; stresses averaged over every step between them
+  // shear, measuring as the paper does; with a target error the run stops once F,
+  // dv_over_gd, A and Psi_gd all have relative errors below it (within [min, max] strain)
   const double dt = sim->dt();
-  const auto steps_per_sample =
-      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(1.0 / (spec.samples_per_strain * gd * dt))));
-  const auto n_samples =
-      static_cast<std::int64_t>(std::ceil(spec.strain / (gd * dt * static_cast<double>(steps_per_sample))));
-  std::vector<double> s_strain, s_syy, s_sxy, s_sxx, s_mu, s_phi, s_z, s_slide;
-  VelocityProfile profile(spec.profile_bins);
-  double ly_sum = 0.0;
   const double P = params.pressure.target;
-  say("shearing at I = " + std::to_string(spec.inertial_number) + " for " + std::to_string(n_samples) + " x " +
-      std::to_string(steps_per_sample) + " steps");
+  FlowMeasurement meas(*sim,
+                       plan_for(spec.inertial_number, spec.softness, dt, spec.samples_per_strain, spec.profile_bins));
+  const bool adaptive = spec.target_error > 0.0;
+  const double min_strain = adaptive ? spec.min_strain : spec.strain;
+  const double max_strain = adaptive ? spec.max_strain : spec.strain;
+  const auto steps_for = [&](double strain) { return static_cast<std::int64_t>(std::ceil(strain / (gd * dt))); };
+  say("shearing at I = " + std::to_string(spec.inertial_number) + ", dt = " + std::to_string(dt) + ", " +
+      std::to_string(steps_for(max_strain)) + " steps at most");
   const auto t_shear = std::chrono::steady_clock::now();
   const std::int64_t steps0 = sim->steps();
-  const double strain0 = sim->strain();
-  for (std::int64_t s = 0; s < n_samples; ++s) {
-    double sxx = 0.0, sxy = 0.0, syy = 0.0;
-    for (std::int64_t k = 0; k < steps_per_sample; ++k) {
-      sim->step();
-      const Stress st = sim->stress();
-      sxx += st.xx;
-      sxy += st.xy;
-      syy += st.yy;
+  std::string stop_reason = adaptive ? "max_strain reached" : "strain reached";
+  double reached_error = NAN;
+  const std::int64_t check_every = std::max<std::int64_t>(1, steps_for(1.0));  // check once per strain unit
+  for (std::int64_t k = 1; k <= steps_for(max_strain); ++k) {
+    sim->step();
+    meas.after_step(*sim);
+    if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
+      reached_error = meas.worst_relative_error(meas.steady_start());
+      if (reached_error < spec.target_error) {
+        stop_reason = "target_error reached";
+        break;
+      }
     }
-    const double inv = 1.0 / static_cast<double>(steps_per_sample);
-    s_strain.push_back(sim->strain() - strain0);
-    s_sxx.push_back(sxx * inv / P);
-    s_sxy.push_back(sxy * inv / P);
-    s_syy.push_back(syy * inv / P);
-    s_mu.push_back(-sxy / syy);  // shear stress over normal stress, positive for gammadot > 0
-    s_phi.push_back(sim->solid_fraction());
-    s_z.push_back(sim->coordination());
-    s_slide.push_back(sim->forces().contacts > 0 ? sim->forces().sliding / sim->forces().contacts : 0.0);
-    profile.accumulate(sim->particles(), sim->box().ly());
-    ly_sum += sim->box().ly();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
-
-  // the steady state starts where MSER truncates the normal stress and solid fraction series
-  const std::size_t cut = std::max(mser_truncation(s_syy), mser_truncation(s_phi));
-  auto steady = [&](const std::vector<double>& v) {
-    return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(cut), v.end());
-  };
-  const double ly_mean = ly_sum / static_cast<double>(n_samples);
+  const std::size_t cut = meas.steady_start();
+  nlohmann::json measured = meas.results(cut);
+  if (!adaptive) reached_error = meas.worst_relative_error(cut);
 
   nlohmann::json out;
   out["schema"] = "grainflow.run/1";
@@ -214,20 +200,76 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   out["wall_s"] = wall;
   out["particle_steps_per_s"] = static_cast<double>(spec.n) * static_cast<double>(shear_steps) / wall;
   out["list_builds"] = sim->list_builds();
-  out["steady_state"] = {{"start_strain", cut < s_strain.size() ? s_strain[cut] : 0.0},
-                         {"samples", s_strain.size() - cut},
-                         {"criterion", "MSER on sigma_yy/P and phi (White 1997)"}};
-  out["observables"] = {{"mu_eff", estimate_json(steady(s_mu))},
-                        {"phi", estimate_json(steady(s_phi))},
-                        {"Z", estimate_json(steady(s_z))},
-                        {"sigma_yy_over_P", estimate_json(steady(s_syy))},
-                        {"sigma_xx_over_P", estimate_json(steady(s_sxx))},
-                        {"sliding_fraction", estimate_json(steady(s_slide))}};
-  out["velocity_profile"] = {{"y", profile.centres(ly_mean)},
-                             {"vx", profile.mean_vx()},
-                             {"slope_over_gd", profile.slope(ly_mean) / gd},
-                             {"max_deviation_over_gd_ly", profile.max_deviation(ly_mean) / (gd * ly_mean)}};
-  out["series"] = {{"strain", s_strain}, {"sigma_yy_over_P", s_syy}, {"phi", s_phi}, {"mu_eff", s_mu}};
+  const auto& strain_series = meas.strain_series();
+  out["steady_state"] = {
+      {"start_strain", cut < strain_series.size() ? strain_series[cut] : strain_series.back()},
+      {"start_sample", cut},
+      {"samples", strain_series.size() - cut},
+      {"criterion", "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"}};
+  out["run_length"] = {
+      {"sheared_strain", gd * dt * static_cast<double>(shear_steps)},
+      {"target_error", adaptive ? nlohmann::json(spec.target_error) : nlohmann::json(nullptr)},
+      {"min_strain", min_strain},
+      {"max_strain", max_strain},
+      {"worst_relative_error", std::isfinite(reached_error) ? nlohmann::json(reached_error) : nlohmann::json(nullptr)},
+      {"stopped_because", stop_reason}};
+  out["measurement_wall_s"] = meas.wall_seconds();
+  out["measurement_fraction"] = meas.wall_seconds() / wall;
+  for (const char* key : {"observables", "psi", "pdfs", "velocity_profile", "series"}) out[key] = measured[key];
+  return out;
+}
+
+nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress) {
+  if (spec.replicas < 1 || spec.replicas > 1000)
+    throw InputError("--replicas", "must be in [1, 1000] (got " + std::to_string(spec.replicas) + ")");
+  if (spec.replicas == 1) return run_shear(spec, progress);
+  if (!spec.prepared_in.empty() || !spec.prepared_out.empty())
+    throw InputError("--replicas", "replicas each make their own packing: drop --prepared-in/--prepared-out");
+  std::vector<nlohmann::json> runs;
+  for (int r = 0; r < spec.replicas; ++r) {
+    ShearRunSpec one = spec;
+    one.seed = spec.seed + static_cast<std::uint64_t>(r);
+    if (progress) progress("replica " + std::to_string(r + 1) + " of " + std::to_string(spec.replicas));
+    runs.push_back(run_shear(one, progress));
+  }
+  // the record of the first replica, with observables averaged over replicas: the scatter
+  // between independent seeds is the error bar, beside the mean of the block errors
+  nlohmann::json out = runs.front();
+  const double R = static_cast<double>(runs.size());
+  for (auto& [key, first] : runs.front()["observables"].items()) {
+    double sum = 0.0, sum2 = 0.0, block = 0.0;
+    int n = 0;
+    for (const auto& run : runs) {
+      const auto& e = run["observables"][key];
+      if (e["value"].is_null()) continue;
+      const double v = e["value"].get<double>();
+      sum += v;
+      sum2 += v * v;
+      if (!e["stderr"].is_null()) block += e["stderr"].get<double>() * e["stderr"].get<double>();
+      ++n;
+    }
+    nlohmann::json& o = out["observables"][key];
+    if (n < 2) {
+      o = {{"value", nullptr}, {"stderr", nullptr}, {"n_eff", n}};
+      continue;
+    }
+    const double mean = sum / n;
+    const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+    o = {{"value", mean}, {"stderr", std::sqrt(var / n)}, {"n_eff", n}, {"block_stderr_of_mean", std::sqrt(block) / n}};
+    (void)first;
+  }
+  out["replicas"] = nlohmann::json::array();
+  for (const auto& run : runs)
+    out["replicas"].push_back({{"seed", run["parameters"]["seed"]},
+                               {"observables", run["observables"]},
+                               {"wall_s", run["wall_s"]},
+                               {"steady_state", run["steady_state"]}});
+  out["replica_note"] = "observables: mean and standard error over " + std::to_string(runs.size()) +
+                        " seeds; pdfs, psi, profile and series are those of the first replica";
+  double wall = 0.0;
+  for (const auto& run : runs) wall += run["wall_s"].get<double>();
+  out["wall_s"] = wall;
+  (void)R;
   return out;
 }
 

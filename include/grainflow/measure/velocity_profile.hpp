@@ -13,6 +13,7 @@ class VelocityProfile {
   explicit VelocityProfile(std::size_t bins = 10) : sum_(bins, 0.0), count_(bins, 0.0) {}
 
   void accumulate(const Particles& p, double ly);
+  void merge(const VelocityProfile& other);  // same number of bins
   std::size_t bins() const { return sum_.size(); }
   std::vector<double> mean_vx() const;
   // bin centres in absolute height, for a cell of mean height ly

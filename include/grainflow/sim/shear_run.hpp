@@ -25,6 +25,10 @@ struct ShearRunSpec {
   double kt_over_kn = 0.5;
   double response_strain = 1.0;      // pressure-control response time, in strain units
   double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units
+  double target_error = 0.0;         // > 0: stop once F, dv, A and Psi have this relative error
+  double min_strain = 5.0;           // bounds of a run with a target error [strain units]
+  double max_strain = 100.0;
+  int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
   std::size_t profile_bins = 10;
   std::string prepared_in, prepared_out;  // reuse / save the compressed packing
 
@@ -40,5 +44,9 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                                           const Progress& progress = {});
 
 nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress = {});
+
+// spec.replicas independent runs (seeds seed, seed+1, ...), averaged: the scatter between
+// seeds is the error bar (block errors can miss slow, cell-sized fluctuations)
+nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress = {});
 
 }  // namespace grainflow

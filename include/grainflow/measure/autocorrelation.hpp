@@ -1,0 +1,58 @@
+#pragma once
+// Velocity autocorrelation psi(t) = <v(t0) v(t0 + t)> / <v(t0)^2>, averaged over all grains
+// and over time origins t0 taken every `origin_every` samples, for lags 0 .. max_lag samples
+// of a uniformly sampled series. Work per sample: (active origins) x (grains). Origins are
+// kept in groups of `group_size`, so that the steady-state part can be selected afterwards
+// and the scatter between groups gives an error bar.
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+namespace grainflow {
+
+class Autocorrelation {
+ public:
+  Autocorrelation(std::size_t grains, std::size_t max_lag, std::size_t origin_every, std::size_t group_size);
+
+  // one sample of all grains' velocities, indexed by grain id; samples are dt_sample apart
+  void add(const std::vector<double>& v);
+
+  std::size_t samples() const { return samples_; }
+  std::size_t max_lag() const { return max_lag_; }
+  std::size_t groups() const { return groups_.size(); }
+  // sample index of the first origin of group g
+  std::size_t group_start(std::size_t g) const { return g * group_size_ * origin_every_; }
+
+  // psi over lags 0 .. max_lag from the groups [first, last): sum of C(L) / sum of C(0),
+  // using only lags that every contributing origin has completed
+  std::vector<double> psi(std::size_t first_group, std::size_t last_group) const;
+
+ private:
+  struct Origin {
+    std::size_t sample;
+    std::vector<double> v;
+  };
+  struct Group {
+    std::vector<double> c;      // sum over origins and grains of v(t0) v(t0 + L)
+    std::vector<double> count;  // origins that reached lag L
+  };
+  std::size_t n_, max_lag_, origin_every_, group_size_;
+  std::size_t samples_ = 0;
+  std::deque<Origin> active_;
+  std::vector<Group> groups_;
+};
+
+// Persistence time Psi = integral of psi over [0, c Psi], solved by fixed-point iteration
+// from the integral up to the first zero crossing (or the last lag). psi is given at lags
+// k * dt; the integral is the trapezoid rule. Returns the window's Psi and whether it
+// converged inside the lags available.
+struct PersistenceTime {
+  double psi_time = 0.0;         // Psi [time]
+  double first_zero_time = 0.0;  // integral up to the first zero crossing
+  double window = 0.0;           // c Psi: where the integral was cut
+  bool converged = false;
+  bool window_within_data = false;  // c Psi <= the longest lag
+};
+PersistenceTime persistence_time(const std::vector<double>& psi, double dt, double c = 5.0);
+
+}  // namespace grainflow

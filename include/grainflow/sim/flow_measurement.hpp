@@ -1,0 +1,86 @@
+#pragma once
+// What the paper measures in steady shear, sampled from a running simulation (read only):
+// - at evenly spaced force samples: the transverse force f_y of every force-bearing contact,
+//   the grains' v_y and a_y, stresses (averaged over every step between samples), phi, Z;
+// - at a finer, uniform interval: every grain's v_y, for psi(t) and the persistence time.
+// Histograms and profiles are kept per chunk of samples and psi per group of origins, so the
+// start-up transient, found only at the end, can be dropped from everything.
+#include <chrono>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "grainflow/measure/autocorrelation.hpp"
+#include "grainflow/measure/histogram.hpp"
+#include "grainflow/measure/velocity_profile.hpp"
+#include "grainflow/sim/simulation.hpp"
+
+namespace grainflow {
+
+struct MeasurementPlan {
+  std::int64_t steps_per_sample = 1;      // force / velocity / acceleration samples
+  std::int64_t steps_per_psi_sample = 1;  // v_y samples for psi(t)
+  std::size_t psi_max_lag = 800;          // in psi samples
+  std::size_t psi_origin_every = 16;      // in psi samples
+  std::size_t psi_group_size = 16;        // origins per group
+  std::size_t samples_per_chunk = 10;     // force samples per histogram chunk
+  double force_bin = 0.005;               // fine bin of |f_y| [P d]
+  double velocity_bin = 0.001;            // fine bin of v_y [d/t_i]
+  double acceleration_bin = 0.001;        // fine bin of a_y [d/t_i^2]
+  std::size_t profile_bins = 10;
+  double psi_window = 5.0;  // Psi = integral of psi over [0, c Psi]
+};
+
+// The plan for a state point: psi resolved to 1/40 of the persistence time the paper's law
+// predicts (Psi gammadot = 0.35 I^1/2), lags to 20 times it; bins a small fraction of the
+// expected widths.
+MeasurementPlan plan_for(double inertial_number, double softness, double dt, double samples_per_strain,
+                         std::size_t profile_bins);
+
+// f_y [P d] of every force-bearing contact (counted once: the pair's action; its reaction is -f_y)
+std::vector<double> contact_forces_y(const Simulation& sim);
+
+class FlowMeasurement {
+ public:
+  FlowMeasurement(const Simulation& sim, MeasurementPlan plan);
+
+  // call after every step; samples when the plan says so
+  void after_step(const Simulation& sim);
+
+  std::size_t samples() const { return strain_.size(); }
+  const std::vector<double>& strain_series() const { return strain_; }
+  // index of the first steady-state sample (MSER on sigma_yy, phi, F and delta v)
+  std::size_t steady_start() const;
+  // observables, PDFs, psi(t) and profile from samples [first, end)
+  nlohmann::json results(std::size_t first) const;
+  // relative standard errors of F, dv_over_gd, A and Psi_gd from samples [first, end)
+  double worst_relative_error(std::size_t first) const;
+  double wall_seconds() const { return wall_; }
+
+ private:
+  struct Chunk {
+    FineHistogram abs_fy, vy, ay;
+    VelocityProfile profile;
+  };
+  void force_sample(const Simulation& sim);
+  void psi_sample(const Simulation& sim);
+  std::size_t first_psi_group(std::size_t first_sample) const;
+
+  MeasurementPlan plan_;
+  double gd_, P_, dt_of_step_;
+  std::int64_t step0_, steps_seen_ = 0;
+  double strain0_;
+  // per force sample
+  std::vector<std::int64_t> sample_step_;  // step of each force sample (relative to step0)
+  std::vector<double> strain_, syy_, sxy_, sxx_, mu_, phi_, z_, slide_, F_, F_abs_, mean_abs_fy_, dv_, A_, T_, ly_;
+  std::vector<Chunk> chunks_;
+  // stress summed over every step since the last sample
+  double acc_sxx_ = 0, acc_sxy_ = 0, acc_syy_ = 0;
+  std::int64_t acc_steps_ = 0;
+  Autocorrelation psi_;
+  std::vector<std::int64_t> psi_sample_step_;  // step of each psi sample (relative to step0)
+  std::vector<double> vy_by_id_;
+  double wall_ = 0.0;
+};
+
+}  // namespace grainflow

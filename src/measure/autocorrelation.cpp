@@ -1,0 +1,87 @@
+#include "grainflow/measure/autocorrelation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace grainflow {
+
+Autocorrelation::Autocorrelation(std::size_t grains, std::size_t max_lag, std::size_t origin_every,
+                                 std::size_t group_size)
+    : n_(grains),
+      max_lag_(max_lag),
+      origin_every_(std::max<std::size_t>(1, origin_every)),
+      group_size_(std::max<std::size_t>(1, group_size)) {}
+
+void Autocorrelation::add(const std::vector<double>& v) {
+  if (samples_ % origin_every_ == 0) {
+    const std::size_t g = samples_ / origin_every_ / group_size_;
+    if (g >= groups_.size())
+      groups_.push_back({std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)});
+    active_.push_back({samples_, v});
+  }
+  for (const Origin& o : active_) {
+    const std::size_t lag = samples_ - o.sample;
+    double s = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) s += o.v[i] * v[i];
+    Group& grp = groups_[o.sample / origin_every_ / group_size_];
+    grp.c[lag] += s;
+    grp.count[lag] += 1.0;
+  }
+  while (!active_.empty() && samples_ - active_.front().sample >= max_lag_) active_.pop_front();
+  ++samples_;
+}
+
+std::vector<double> Autocorrelation::psi(std::size_t first, std::size_t last) const {
+  last = std::min(last, groups_.size());
+  std::vector<double> c(max_lag_ + 1, 0.0), count(max_lag_ + 1, 0.0);
+  for (std::size_t g = first; g < last; ++g)
+    for (std::size_t l = 0; l <= max_lag_; ++l) {
+      c[l] += groups_[g].c[l];
+      count[l] += groups_[g].count[l];
+    }
+  std::vector<double> out;
+  if (count[0] == 0.0 || c[0] == 0.0) return out;
+  // normalise each lag by its own origins' mean, so lags reached by fewer origins are unbiased
+  const double c0 = c[0] / count[0];
+  for (std::size_t l = 0; l <= max_lag_ && count[l] > 0.0; ++l) out.push_back(c[l] / count[l] / c0);
+  return out;
+}
+
+PersistenceTime persistence_time(const std::vector<double>& psi, double dt, double c) {
+  PersistenceTime out;
+  if (psi.size() < 2) return out;
+  // cumulative trapezoid integral at each lag
+  std::vector<double> cum(psi.size(), 0.0);
+  for (std::size_t k = 1; k < psi.size(); ++k) cum[k] = cum[k - 1] + 0.5 * dt * (psi[k - 1] + psi[k]);
+  auto integral_to = [&](double t) {
+    const double u = t / dt;
+    const auto k = static_cast<std::size_t>(std::floor(u));
+    if (k + 1 >= psi.size()) return cum.back();
+    const double f = u - static_cast<double>(k);  // linear psi inside the interval
+    const double psi_t = psi[k] + f * (psi[k + 1] - psi[k]);
+    return cum[k] + 0.5 * f * dt * (psi[k] + psi_t);
+  };
+  std::size_t zero = psi.size() - 1;
+  for (std::size_t k = 1; k < psi.size(); ++k)
+    if (psi[k] <= 0.0) {
+      zero = k;
+      break;
+    }
+  out.first_zero_time = cum[zero];
+  double p = out.first_zero_time;
+  for (int it = 0; it < 200; ++it) {
+    const double next = integral_to(c * p);
+    if (std::abs(next - p) <= 1e-10 * std::max(1.0, std::abs(p))) {
+      out.converged = true;
+      p = next;
+      break;
+    }
+    p = next;
+  }
+  out.psi_time = p;
+  out.window = c * p;
+  out.window_within_data = out.window <= dt * static_cast<double>(psi.size() - 1);
+  return out;
+}
+
+}  // namespace grainflow

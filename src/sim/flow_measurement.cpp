@@ -1,0 +1,278 @@
+#include "grainflow/sim/flow_measurement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "grainflow/measure/block_average.hpp"
+#include "grainflow/measure/exponential_tail.hpp"
+#include "grainflow/measure/steady_state.hpp"
+
+namespace grainflow {
+
+MeasurementPlan plan_for(double I, double K, double dt, double samples_per_strain, std::size_t profile_bins) {
+  MeasurementPlan plan;
+  const double gd = I;  // t_i = 1
+  plan.steps_per_sample = std::max<std::int64_t>(1, std::llround(1.0 / (samples_per_strain * gd * dt)));
+  // the paper's laws set the expected scales (Psi gd = 0.35 I^1/2, dv/(gd d) = 0.5 I^-1/2,
+  // F - 1 = A = 2.5 K^-1/4 I^3/4); the measurement does not depend on them beyond resolution
+  const double psi_expected = 0.35 * std::sqrt(I) / gd;
+  plan.steps_per_psi_sample = std::max<std::int64_t>(1, std::llround(psi_expected / 40.0 / dt));
+  plan.psi_max_lag = 800;      // 20 expected Psi
+  plan.psi_origin_every = 16;  // an origin every 0.4 expected Psi
+  plan.psi_group_size = 16;
+  const double dv_expected = 0.5 / std::sqrt(I) * gd;
+  const double da_expected = 2.5 * std::pow(K, -0.25) * std::pow(I, 0.75);
+  plan.velocity_bin = dv_expected / 200.0;
+  plan.acceleration_bin = da_expected / 200.0;
+  plan.force_bin = 0.005;
+  plan.profile_bins = profile_bins;
+  return plan;
+}
+
+std::vector<double> contact_forces_y(const Simulation& sim) {
+  std::vector<double> out;
+  const auto& fx = sim.pair_fx();
+  const auto& fy = sim.pair_fy();
+  out.reserve(fy.size() / 2);
+  for (std::size_t k = 0; k < fy.size(); ++k)
+    if (fx[k] != 0.0 || fy[k] != 0.0) out.push_back(fy[k]);
+  return out;
+}
+
+FlowMeasurement::FlowMeasurement(const Simulation& sim, MeasurementPlan plan)
+    : plan_(plan),
+      gd_(sim.box().shear_rate()),
+      P_(sim.params().pressure.target),
+      dt_of_step_(sim.dt()),
+      step0_(sim.steps()),
+      strain0_(sim.strain()),
+      psi_(sim.particles().size(), plan.psi_max_lag, plan.psi_origin_every, plan.psi_group_size),
+      vy_by_id_(sim.particles().size(), 0.0) {}
+
+void FlowMeasurement::after_step(const Simulation& sim) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ++steps_seen_;
+  const Stress s = sim.stress();
+  acc_sxx_ += s.xx;
+  acc_sxy_ += s.xy;
+  acc_syy_ += s.yy;
+  ++acc_steps_;
+  if (steps_seen_ % plan_.steps_per_psi_sample == 0) psi_sample(sim);
+  if (steps_seen_ % plan_.steps_per_sample == 0) force_sample(sim);
+  wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void FlowMeasurement::psi_sample(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  for (std::size_t k = 0; k < p.size(); ++k) vy_by_id_[p.id[k]] = p.vy[k];  // follow grains, not slots
+  psi_.add(vy_by_id_);
+  psi_sample_step_.push_back(steps_seen_);
+}
+
+void FlowMeasurement::force_sample(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  const std::size_t n = p.size();
+  const std::size_t c = strain_.size() / plan_.samples_per_chunk;
+  if (c >= chunks_.size())
+    chunks_.push_back({FineHistogram(plan_.force_bin), FineHistogram(plan_.velocity_bin),
+                       FineHistogram(plan_.acceleration_bin), VelocityProfile(plan_.profile_bins)});
+  Chunk& ch = chunks_[c];
+
+  // stresses: means over the steps since the last sample
+  const double inv = 1.0 / static_cast<double>(acc_steps_);
+  sample_step_.push_back(steps_seen_);
+  strain_.push_back(sim.strain() - strain0_);
+  sxx_.push_back(acc_sxx_ * inv / P_);
+  sxy_.push_back(acc_sxy_ * inv / P_);
+  syy_.push_back(acc_syy_ * inv / P_);
+  mu_.push_back(-acc_sxy_ / acc_syy_);  // shear over normal stress, positive for gammadot > 0
+  acc_sxx_ = acc_sxy_ = acc_syy_ = 0.0;
+  acc_steps_ = 0;
+  phi_.push_back(sim.solid_fraction());
+  z_.push_back(sim.coordination());
+  slide_.push_back(sim.forces().contacts > 0 ? sim.forces().sliding / sim.forces().contacts : 0.0);
+  ly_.push_back(sim.box().ly());
+
+  // contact forces: the RMS of f_y counts each contact with both signs (action and reaction)
+  double m1 = 0.0, m2 = 0.0;
+  const std::vector<double> fy = contact_forces_y(sim);
+  for (double f : fy) {
+    m1 += std::abs(f);
+    m2 += f * f;
+    ch.abs_fy.add(std::abs(f));
+  }
+  const double nc = std::max<double>(1.0, static_cast<double>(fy.size()));
+  m1 /= nc;
+  m2 /= nc;
+  F_.push_back(std::sqrt(m2) / P_);  // F = delta f / (P d), d = 1
+  F_abs_.push_back(std::sqrt(std::max(0.0, m2 - m1 * m1)) / P_);
+  mean_abs_fy_.push_back(m1);
+
+  // grain velocities (v_y: the mean flow is along x) and accelerations a_y = F_y / m
+  double sv = 0, svv = 0, sa = 0, saa = 0, suu = 0;
+  const double y_mid = 0.5 * sim.box().ly();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vy = p.vy[i], ay = p.fy[i] * p.inv_mass[i];
+    const double ux = p.vx[i] - gd_ * (p.y[i] - y_mid);
+    sv += vy;
+    svv += vy * vy;
+    sa += ay;
+    saa += ay * ay;
+    suu += ux * ux + vy * vy;
+    ch.vy.add(vy);
+    ch.ay.add(ay);
+  }
+  const double nn = static_cast<double>(n);
+  dv_.push_back(std::sqrt(std::max(0.0, svv / nn - (sv / nn) * (sv / nn))) / gd_);  // delta v / (gammadot d)
+  A_.push_back(std::sqrt(std::max(0.0, saa / nn - (sa / nn) * (sa / nn))));         // delta a / (d / t_i^2)
+  T_.push_back(0.5 * suu / nn);  // granular temperature per degree of freedom [(d/t_i)^2]
+  ch.profile.accumulate(p, sim.box().ly());
+}
+
+std::size_t FlowMeasurement::steady_start() const {
+  return std::max({mser_truncation(syy_), mser_truncation(phi_), mser_truncation(F_), mser_truncation(dv_)});
+}
+
+std::size_t FlowMeasurement::first_psi_group(std::size_t first_sample) const {
+  if (first_sample == 0) return 0;
+  const std::int64_t cut = first_sample < sample_step_.size() ? sample_step_[first_sample] : steps_seen_;
+  for (std::size_t g = 0; g < psi_.groups(); ++g) {
+    const std::size_t s = psi_.group_start(g);
+    if (s < psi_sample_step_.size() && psi_sample_step_[s] >= cut) return g;
+  }
+  return psi_.groups();
+}
+
+namespace {
+
+nlohmann::json estimate(const std::vector<double>& series, std::size_t first, double scale = 1.0) {
+  if (first >= series.size()) return {{"value", nullptr}, {"stderr", nullptr}, {"n_eff", 0}};
+  std::vector<double> v(series.begin() + static_cast<std::ptrdiff_t>(first), series.end());
+  for (double& x : v) x *= scale;
+  const BlockEstimate b = block_average(v);
+  return {{"value", b.mean}, {"stderr", b.stderr_}, {"n_eff", b.n_effective}};
+}
+
+double relative_error(const nlohmann::json& e) {
+  if (e["value"].is_null() || e["stderr"].is_null()) return std::numeric_limits<double>::infinity();
+  const double v = e["value"].get<double>(), s = e["stderr"].get<double>();
+  return v != 0.0 ? std::abs(s / v) : std::numeric_limits<double>::infinity();
+}
+
+nlohmann::json pdf_json(const Pdf& p) { return {{"edges", p.edges}, {"density", p.density}, {"counts", p.counts}}; }
+
+}  // namespace
+
+double FlowMeasurement::worst_relative_error(std::size_t first) const {
+  const nlohmann::json r = results(first)["observables"];
+  double worst = 0.0;
+  for (const char* k : {"F", "dv_over_gd", "A", "Psi_gd"}) worst = std::max(worst, relative_error(r[k]));
+  return worst;
+}
+
+nlohmann::json FlowMeasurement::results(std::size_t first) const {
+  nlohmann::json out;
+  nlohmann::json& o = out["observables"];
+  o["mu_eff"] = estimate(mu_, first);
+  o["phi"] = estimate(phi_, first);
+  o["Z"] = estimate(z_, first);
+  o["sigma_yy_over_P"] = estimate(syy_, first);
+  o["sigma_xx_over_P"] = estimate(sxx_, first);
+  o["sliding_fraction"] = estimate(slide_, first);
+  o["F"] = estimate(F_, first);
+  o["F_abs"] = estimate(F_abs_, first);
+  o["mean_abs_fy"] = estimate(mean_abs_fy_, first);
+  o["dv_over_gd"] = estimate(dv_, first);
+  o["A"] = estimate(A_, first);
+  o["da_over_dgd2"] = estimate(A_, first, 1.0 / (gd_ * gd_));
+  o["granular_temperature"] = estimate(T_, first);
+
+  // histograms and profile of the chunks that lie wholly in the steady state
+  const std::size_t c0 = (first + plan_.samples_per_chunk - 1) / plan_.samples_per_chunk;
+  Chunk all{FineHistogram(plan_.force_bin), FineHistogram(plan_.velocity_bin), FineHistogram(plan_.acceleration_bin),
+            VelocityProfile(plan_.profile_bins)};
+  std::vector<FineHistogram> beta_groups;
+  const std::size_t n_kept = chunks_.size() > c0 ? chunks_.size() - c0 : 0;
+  const std::size_t n_groups = std::min<std::size_t>(8, n_kept);
+  for (std::size_t g = 0; g < n_groups; ++g) beta_groups.emplace_back(plan_.force_bin);
+  for (std::size_t c = c0; c < chunks_.size(); ++c) {
+    all.abs_fy.merge(chunks_[c].abs_fy);
+    all.vy.merge(chunks_[c].vy);
+    all.ay.merge(chunks_[c].ay);
+    all.profile.merge(chunks_[c].profile);
+    beta_groups[(c - c0) * n_groups / n_kept].merge(chunks_[c].abs_fy);
+  }
+  const double delta_f = o["F"]["value"].is_null() ? 1.0 : o["F"]["value"].get<double>() * P_;
+  // exponential tail of the PDF of |f_y| / delta f above one delta f
+  const Pdf abs_fy_log = all.abs_fy.log_pdf(0.02, 1.15);
+  const TailFit tail = exponential_tail(all.abs_fy.linear_pdf(200), delta_f, 1.0);
+  std::vector<double> betas;
+  for (const auto& h : beta_groups) {
+    const TailFit t = exponential_tail(h.linear_pdf(200), delta_f, 1.0);
+    if (t.ok) betas.push_back(t.beta);
+  }
+  double beta_se = NAN;
+  if (betas.size() >= 3) {
+    double m = 0, v = 0;
+    for (double b : betas) m += b;
+    m /= static_cast<double>(betas.size());
+    for (double b : betas) v += (b - m) * (b - m);
+    beta_se = std::sqrt(v / static_cast<double>(betas.size() - 1) / static_cast<double>(betas.size()));
+  }
+  o["beta"] = {{"value", tail.ok ? nlohmann::json(tail.beta) : nlohmann::json(nullptr)},
+               {"stderr", std::isfinite(beta_se) ? nlohmann::json(beta_se) : nlohmann::json(nullptr)},
+               {"n_eff", betas.size()},
+               {"fit", {{"x_min", 1.0}, {"bins", tail.bins}, {"fit_stderr", tail.beta_stderr}}}};
+
+  // velocity persistence from the origin groups that start in the steady state
+  const std::size_t g0 = first_psi_group(first);
+  const double dt_psi = static_cast<double>(plan_.steps_per_psi_sample) * dt_of_step_;
+  const std::vector<double> psi = psi_.psi(g0, psi_.groups());
+  const PersistenceTime pt = persistence_time(psi, dt_psi, plan_.psi_window);
+  std::vector<double> group_psi;
+  for (std::size_t g = g0; g < psi_.groups(); ++g) {
+    const PersistenceTime one = persistence_time(psi_.psi(g, g + 1), dt_psi, plan_.psi_window);
+    if (one.converged && one.psi_time > 0.0) group_psi.push_back(one.psi_time * gd_);
+  }
+  const BlockEstimate gb = block_average(group_psi);
+  const bool have_psi = pt.converged && pt.psi_time > 0.0;
+  o["Psi_gd"] = {{"value", have_psi ? nlohmann::json(pt.psi_time * gd_) : nlohmann::json(nullptr)},
+                 {"stderr", group_psi.size() >= 4 ? nlohmann::json(gb.stderr_) : nlohmann::json(nullptr)},
+                 {"n_eff", group_psi.size()}};
+  std::vector<double> lag(psi.size());
+  for (std::size_t k = 0; k < psi.size(); ++k) lag[k] = static_cast<double>(k) * dt_psi;
+  nlohmann::json sens;
+  for (double c : {3.0, 5.0, 8.0})
+    sens[std::to_string(static_cast<int>(c))] = persistence_time(psi, dt_psi, c).psi_time * gd_;
+  out["psi"] = {{"dt", dt_psi},
+                {"t", lag},
+                {"psi", psi},
+                {"window_c", plan_.psi_window},
+                {"window_within_data", pt.window_within_data},
+                {"converged", pt.converged},
+                {"Psi_gd_first_zero", pt.first_zero_time * gd_},
+                {"Psi_gd_by_window_c", sens},
+                {"resolution_over_Psi", have_psi ? nlohmann::json(dt_psi / pt.psi_time) : nlohmann::json(nullptr)},
+                {"groups", group_psi.size()}};
+
+  // PDFs: |f_y| [P d] on linear and logarithmic bins, v_y [d/t_i], a_y [d/t_i^2]
+  out["pdfs"] = {{"abs_fy",
+                  {{"linear", pdf_json(all.abs_fy.linear_pdf(100))},
+                   {"log", pdf_json(abs_fy_log)},
+                   {"overflow", all.abs_fy.overflow()}}},
+                 {"vy", {{"linear", pdf_json(all.vy.linear_pdf(100))}, {"overflow", all.vy.overflow()}}},
+                 {"ay", {{"linear", pdf_json(all.ay.linear_pdf(100))}, {"overflow", all.ay.overflow()}}}};
+  double ly_mean = 0.0;
+  for (std::size_t k = first; k < ly_.size(); ++k) ly_mean += ly_[k];
+  ly_mean /= std::max<double>(1.0, static_cast<double>(ly_.size() - std::min(first, ly_.size())));
+  out["velocity_profile"] = {{"y", all.profile.centres(ly_mean)},
+                             {"vx", all.profile.mean_vx()},
+                             {"slope_over_gd", all.profile.slope(ly_mean) / gd_},
+                             {"max_deviation_over_gd_ly", all.profile.max_deviation(ly_mean) / (gd_ * ly_mean)}};
+  out["series"] = {{"strain", strain_}, {"sigma_yy_over_P", syy_}, {"phi", phi_}, {"mu_eff", mu_},
+                   {"F", F_},           {"dv_over_gd", dv_},       {"A", A_}};
+  return out;
+}
+
+}  // namespace grainflow

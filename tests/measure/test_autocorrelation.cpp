@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grainflow/core/random.hpp"
+#include "grainflow/measure/autocorrelation.hpp"
+
+using namespace grainflow;
+
+namespace {
+double gaussian(Random& r) {
+  const double u1 = 1.0 - r.uniform(), u2 = r.uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+}  // namespace
+
+TEST(Autocorrelation, OrnsteinUhlenbeckCorrelationTimeIsRecovered) {
+  // dv = -v/tau dt + noise, sampled exactly: v_{k+1} = a v_k + sqrt(1-a^2) xi, a = exp(-dt/tau)
+  const double tau = 1.0, dt = tau / 40.0, a = std::exp(-dt / tau);
+  const std::size_t grains = 200, samples = 16000;
+  Random rng(21);
+  std::vector<double> v(grains);
+  for (auto& x : v) x = gaussian(rng);
+  Autocorrelation ac(grains, 800, 16, 16);
+  for (std::size_t s = 0; s < samples; ++s) {
+    ac.add(v);
+    for (auto& x : v) x = a * x + std::sqrt(1 - a * a) * gaussian(rng);
+  }
+  const std::vector<double> psi = ac.psi(0, ac.groups());
+  ASSERT_EQ(psi.size(), 801u);
+  EXPECT_NEAR(psi[40], std::exp(-1.0), 0.02);  // psi(tau) = 1/e
+  const PersistenceTime pt = persistence_time(psi, dt, 5.0);
+  EXPECT_TRUE(pt.converged);
+  EXPECT_TRUE(pt.window_within_data);
+  // the window [0, 5 Psi] keeps 1 - exp(-5) = 99.3% of an exponential's integral
+  EXPECT_NEAR(pt.psi_time / tau, 1.0, 0.05);
+}
+
+TEST(PersistenceTime, SelfConsistentWindowIgnoresAWeakNoisyTail) {
+  // exp(-t) plus a weak positive tail (0.02 out to t = 40) and noise, as psi looks at high I:
+  // the first zero crossing lies far out and inflates the integral; the window does not
+  const double dt = 0.025;
+  Random rng(4);
+  std::vector<double> psi;
+  for (int k = 0; k <= 2400; ++k) {
+    const double t = k * dt;
+    psi.push_back(std::exp(-t) + (t < 40.0 ? 0.02 : 0.0) + 0.005 * gaussian(rng) * (t > 0));
+  }
+  psi[0] = 1.0;
+  const PersistenceTime c5 = persistence_time(psi, dt, 5.0);
+  EXPECT_TRUE(c5.converged);
+  EXPECT_NEAR(c5.psi_time, 1.0 + 0.02 * 5.0 * c5.psi_time, 0.05);  // exp part + tail inside the window
+  EXPECT_GT(c5.first_zero_time, 1.5);                              // the zero-crossing rule is far off
+  // documented sensitivity: the result moves with c only through the tail inside the window
+  const PersistenceTime c3 = persistence_time(psi, dt, 3.0), c8 = persistence_time(psi, dt, 8.0);
+  EXPECT_LT(c3.psi_time, c5.psi_time);
+  EXPECT_LT(c5.psi_time, c8.psi_time);
+}
+
+TEST(PersistenceTime, PureExponentialLosesOnlyTheCutTail) {
+  std::vector<double> psi;
+  const double dt = 0.01;
+  for (int k = 0; k <= 3000; ++k) psi.push_back(std::exp(-k * dt));
+  const PersistenceTime pt = persistence_time(psi, dt, 5.0);
+  EXPECT_NEAR(pt.psi_time, 1.0 - std::exp(-5.0 * pt.psi_time), 1e-4);
+}

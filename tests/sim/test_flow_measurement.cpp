@@ -1,0 +1,58 @@
+// The force sample of a hand-built static packing equals the hand-computed forces, and a run
+// with a target error stops when it is reached.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "grainflow/sim/flow_measurement.hpp"
+#include "grainflow/sim/shear_run.hpp"
+
+using namespace grainflow;
+
+TEST(FlowMeasurement, ContactForcesOfAStaticPackingAreTheHandComputedOnes) {
+  // A at (5, 5); B along n = (0.6, 0.8) with overlap 0.05; C along -x with overlap 0.03
+  Particles p;
+  p.resize(3);
+  for (int i = 0; i < 3; ++i) p.set_disk(static_cast<std::size_t>(i), 0.5, 1.0);
+  p.x = {5.0, 5.0 + 0.6 * 0.95, 4.03};
+  p.y = {5.0, 5.0 + 0.8 * 0.95, 5.0};
+  SimParams sp;
+  sp.contact.softness = 1e-3;
+  sp.control = CellControl::Fixed;
+  sp.sort_every_builds = 0;
+  Simulation sim(sp, p, LeesEdwardsBox(12.0, 12.0, 0.0));
+  std::vector<double> fy = contact_forces_y(sim);
+  std::sort(fy.begin(), fy.end());
+  const double kn = sim.law().kn;
+  // at rest: no dashpot, no spring; the force on A from B is -k_n delta n; along x, f_y = 0
+  ASSERT_EQ(fy.size(), 2u);
+  EXPECT_NEAR(fy[0], -kn * 0.05 * 0.8, 1e-9 * kn);
+  EXPECT_NEAR(fy[1], 0.0, 1e-9 * kn);
+  // the acceleration of B is its net force over its mass
+  EXPECT_NEAR(sim.particles().fy[1] * sim.particles().inv_mass[1], kn * 0.05 * 0.8 * sim.particles().inv_mass[1],
+              1e-9 * kn);
+}
+
+TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
+  ShearRunSpec s;
+  s.inertial_number = 0.3;
+  s.n = 600;
+  s.threads = 2;
+  s.target_error = 0.05;
+  s.min_strain = 2.0;
+  s.max_strain = 40.0;
+  const nlohmann::json r = run_shear(s);
+  EXPECT_EQ(r["run_length"]["stopped_because"], "target_error reached");
+  EXPECT_LT(r["run_length"]["worst_relative_error"].get<double>(), 0.05);
+  EXPECT_LT(r["run_length"]["sheared_strain"].get<double>(), 40.0);
+  for (const char* k : {"F", "dv_over_gd", "A", "Psi_gd"}) {
+    const auto& e = r["observables"][k];
+    EXPECT_LT(e["stderr"].get<double>() / e["value"].get<double>(), 0.05) << k;
+  }
+  // the force PDF integrates to one
+  const auto& pdf = r["pdfs"]["abs_fy"]["linear"];
+  double s1 = 0.0;
+  for (std::size_t b = 0; b < pdf["density"].size(); ++b)
+    s1 += pdf["density"][b].get<double>() * (pdf["edges"][b + 1].get<double>() - pdf["edges"][b].get<double>());
+  EXPECT_NEAR(s1, 1.0, 1e-9);
+}
