@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -120,8 +121,16 @@ void restore_history(Simulation& sim, const SavedState& s) {
   sim.history_mut() = saved.history;
 }
 
+namespace {
+// a temporary name no other writer uses: process id and a per-process counter
+std::string temporary_name(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+}
+}  // namespace
+
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& field) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name(path);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw InputError(field, "cannot write " + path + ": " + std::strerror(errno));
   const bool ok =
@@ -135,7 +144,7 @@ void write_file_atomically(const std::string& path, const std::string& text, con
 }
 
 void require_writable(const std::string& path, const std::string& field) {
-  const std::string probe = path + ".tmp." + std::to_string(::getpid());
+  const std::string probe = temporary_name(path);
   std::FILE* f = std::fopen(probe.c_str(), "wb");
   if (!f) throw InputError(field, "cannot write " + path + ": " + std::strerror(errno));
   std::fclose(f);
