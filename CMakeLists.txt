@@ -18,6 +18,7 @@ option(GRAINFLOW_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 set(GRAINFLOW_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 
 find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
@@ -44,10 +45,10 @@ endif()
 configure_file(include/grainflow/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/grainflow/core/version.hpp @ONLY)
 
 file(GLOB_RECURSE GRAINFLOW_LIB_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/state/*.cpp src/geometry/*.cpp
-     src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp)
+     src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp src/sweep/*.cpp)
 add_library(grainflow_engine STATIC ${GRAINFLOW_LIB_SOURCES})
 target_include_directories(grainflow_engine PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(grainflow_engine PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(grainflow_engine PUBLIC OpenMP::OpenMP_CXX Threads::Threads Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE grainflow_warnings)
 
 file(GLOB GRAINFLOW_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

@@ -2,6 +2,7 @@
 file(GLOB_RECURSE GRAINFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 add_executable(grainflow_tests ${GRAINFLOW_TEST_SOURCES})
 target_link_libraries(grainflow_tests PRIVATE grainflow_engine GTest::gtest_main grainflow_warnings)
+target_compile_definitions(grainflow_tests PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

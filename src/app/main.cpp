@@ -12,6 +12,9 @@
 #include "grainflow/core/version.hpp"
 #include "grainflow/sim/shear_run.hpp"
 #include "grainflow/sim/state_io.hpp"
+#include "grainflow/sweep/results_database.hpp"
+#include "grainflow/sweep/scheduler.hpp"
+#include "grainflow/sweep/sweep_spec.hpp"
 
 namespace {
 
@@ -149,6 +152,122 @@ int bench_command(RunFlags& f, const BenchFlags& b) {
   return 0;
 }
 
+struct SweepFlags {
+  std::string spec;
+  std::string db;
+  int threads = std::max(1, omp_get_num_procs());
+  bool dry_run = false;
+};
+
+int sweep_command(const SweepFlags& f) {
+  const grainflow::SweepSpec sweep = grainflow::load_sweep(f.spec);
+  grainflow::SweepOptions opt;
+  opt.threads = f.threads;
+  opt.db_path = f.db.empty() ? "results/" + sweep.name + ".json" : f.db;
+  opt.dry_run = f.dry_run;
+  opt.progress = [](const std::string& s) { std::fprintf(stderr, "grainflow sweep: %s\n", s.c_str()); };
+  const grainflow::SweepReport rep = grainflow::run_sweep(sweep, opt);
+  if (!f.dry_run)
+    std::fprintf(
+        stderr,
+        "grainflow sweep: %s: %zu jobs, %zu skipped (done before), %zu completed, %zu failed; makespan %.1f s, "
+        "scheduling efficiency %.3f (job thread-time / (makespan x %d threads))\n",
+        opt.db_path.c_str(), rep.jobs, rep.skipped, rep.completed, rep.failed, rep.makespan_s, rep.efficiency,
+        opt.threads);
+  return rep.failed > 0 ? 1 : 0;
+}
+
+struct DbFlags {
+  std::string db, key, out;
+  std::vector<std::string> sources;
+};
+
+// one line per record: status, state point, seed, and the paper's observables
+int db_list(const DbFlags& f) {
+  const nlohmann::json db = grainflow::ResultsDatabase(f.db).read();
+  std::size_t k = 0;
+  for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k) {
+    const auto& r = it.value();
+    const auto& p = r["parameters"];
+    std::printf("%3zu %-9s I=%-7g K=%-7g N=%-6zu seed=%-3llu", k, r.value("status", "?").c_str(), p["I"].get<double>(),
+                p["K"].get<double>(), p["N"].get<std::size_t>(), p["seed"].get<unsigned long long>());
+    if (grainflow::is_completed(r))
+      for (const char* o : {"F", "dv_over_gd", "A", "Psi_gd", "mu_eff"}) {
+        const auto& e = r["result"]["observables"][o];
+        if (e["value"].is_null())
+          std::printf(" %s=n/a", o);
+        else
+          std::printf(" %s=%.4g", o, e["value"].get<double>());
+      }
+    else
+      std::printf(" error: %s", r.value("error", "").c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int db_show(const DbFlags& f) {
+  const nlohmann::json db = grainflow::ResultsDatabase(f.db).read();
+  std::size_t k = 0;
+  for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k)
+    if (it.key() == f.key || std::to_string(k) == f.key) {
+      std::cout << it.value().dump(2) << "\n";
+      return 0;
+    }
+  throw grainflow::InputError("KEY", "no record " + f.key + " in " + f.db + " (give an index from `db list` or a key)");
+}
+
+int db_merge(const DbFlags& f) {
+  grainflow::ResultsDatabase dest(f.db);
+  for (const std::string& src : f.sources) {
+    const nlohmann::json other = grainflow::ResultsDatabase(src).read();
+    const std::size_t taken = dest.merge_from(other);
+    std::fprintf(stderr, "grainflow db: merged %zu records of %s into %s\n", taken, src.c_str(), f.db.c_str());
+  }
+  return 0;
+}
+
+int db_export_csv(const DbFlags& f) {
+  const nlohmann::json db = grainflow::ResultsDatabase(f.db).read();
+  const std::vector<std::string> obs = {"F",
+                                        "F_abs",
+                                        "mean_abs_fy",
+                                        "beta",
+                                        "dv_over_gd",
+                                        "A",
+                                        "da_over_dgd2",
+                                        "Psi_gd",
+                                        "mu_eff",
+                                        "phi",
+                                        "Z",
+                                        "sigma_yy_over_P",
+                                        "granular_temperature",
+                                        "sliding_fraction"};
+  std::string csv = "I,K,N,seed,strain,status";
+  for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
+  csv += "\n";
+  for (const auto& r : db["records"]) {
+    const auto& p = r["parameters"];
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%zu,%llu,%.17g,%s", p["I"].get<double>(), p["K"].get<double>(),
+                  p["N"].get<std::size_t>(), p["seed"].get<unsigned long long>(), p["strain"].get<double>(),
+                  r.value("status", "?").c_str());
+    csv += buf;
+    for (const auto& o : obs) {
+      for (const char* part : {"value", "stderr"}) {
+        const bool have = grainflow::is_completed(r) && !r["result"]["observables"][o][part].is_null();
+        csv += have ? "," + std::to_string(r["result"]["observables"][o][part].get<double>()) : ",";
+      }
+    }
+    csv += "\n";
+  }
+  if (f.out.empty())
+    std::cout << csv;
+  else
+    grainflow::write_file_atomically(f.out, csv, "--out");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,6 +308,30 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench->add_flag("--json", bench_opts.json, "print the result as JSON");
 
+  SweepFlags sweep_flags;
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "run every (I, K) job of a sweep specification into its results database");
+  sweep->add_option("SPEC", sweep_flags.spec, "sweep specification (JSON), e.g. sweeps/quick.json")->required();
+  sweep->add_option("--threads", sweep_flags.threads, "thread budget shared by the concurrent jobs, in [1, 1024]")
+      ->capture_default_str();
+  sweep->add_option("--db", sweep_flags.db, "results database (default: results/<sweep name>.json)");
+  sweep->add_flag("--dry-run", sweep_flags.dry_run, "list the jobs still to run and their predicted cost");
+
+  DbFlags db_flags;
+  CLI::App* db = app.add_subcommand("db", "inspect and combine results databases");
+  db->require_subcommand(1);
+  CLI::App* db_list_cmd = db->add_subcommand("list", "one line per record");
+  db_list_cmd->add_option("DB", db_flags.db, "database")->required();
+  CLI::App* db_show_cmd = db->add_subcommand("show", "print one record");
+  db_show_cmd->add_option("DB", db_flags.db, "database")->required();
+  db_show_cmd->add_option("KEY", db_flags.key, "index from `db list`, or the record's key")->required();
+  CLI::App* db_merge_cmd = db->add_subcommand("merge", "fold databases into DEST (no duplicates)");
+  db_merge_cmd->add_option("DEST", db_flags.db, "destination database (created if missing)")->required();
+  db_merge_cmd->add_option("SOURCES", db_flags.sources, "databases to fold in")->required();
+  CLI::App* db_csv_cmd = db->add_subcommand("export-csv", "observables of every record as CSV");
+  db_csv_cmd->add_option("DB", db_flags.db, "database")->required();
+  db_csv_cmd->add_option("--out", db_flags.out, "CSV path (default: standard output)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -203,6 +346,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run) return run_command(run_flags);
+    if (*sweep) return sweep_command(sweep_flags);
+    if (*db_list_cmd) return db_list(db_flags);
+    if (*db_show_cmd) return db_show(db_flags);
+    if (*db_merge_cmd) return db_merge(db_flags);
+    if (*db_csv_cmd) return db_export_csv(db_flags);
     if (*bench) return bench_command(bench_flags, bench_opts);
   } catch (const grainflow::InputError& e) {
     std::fprintf(stderr, "grainflow: error: %s\n", e.what());

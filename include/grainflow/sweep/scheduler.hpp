@@ -1,0 +1,30 @@
+#pragma once
+// Runs a sweep's jobs concurrently within a thread budget, one simulation per worker, largest
+// predicted cost first. While the queue is long every job gets one thread; when fewer jobs
+// wait than threads are idle, a starting job takes its share of the idle threads. Each
+// finished job is written to the results database at once; completed records are skipped on
+// a re-run, failed ones are run again. No physics here.
+#include <functional>
+#include <string>
+
+#include "grainflow/sweep/sweep_spec.hpp"
+
+namespace grainflow {
+
+struct SweepOptions {
+  int threads = 1;       // the budget
+  std::string db_path;   // results/<name>.json by default
+  bool dry_run = false;  // list the jobs and their predicted cost, run nothing
+  std::function<void(const std::string&)> progress;
+};
+
+struct SweepReport {
+  std::size_t jobs = 0, skipped = 0, completed = 0, failed = 0;
+  double makespan_s = 0.0;
+  double busy_thread_s = 0.0;  // sum over jobs of wall time x threads
+  double efficiency = 0.0;     // busy_thread_s / (makespan x threads)
+};
+
+SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& options);
+
+}  // namespace grainflow

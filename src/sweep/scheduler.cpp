@@ -1,0 +1,123 @@
+#include "grainflow/sweep/scheduler.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/sweep/results_database.hpp"
+
+namespace grainflow {
+
+namespace {
+
+std::string describe(const SweepJob& j) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "I=%g K=%g N=%zu seed=%llu", j.spec.inertial_number, j.spec.softness, j.spec.n,
+                static_cast<unsigned long long>(j.spec.seed));
+  return buf;
+}
+
+nlohmann::json run_job(const SweepJob& job, int threads, double& wall) {
+  ShearRunSpec spec = job.spec;
+  spec.threads = threads;
+  nlohmann::json rec = {{"parameters", job_parameters(job.spec)},
+                        {"cost", {{"predicted_particle_steps", job.predicted_cost}, {"threads", threads}}}};
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    nlohmann::json result = run_shear(spec);
+    const double n = static_cast<double>(spec.n);
+    rec["cost"]["measured_particle_steps"] =
+        n * (result["steps"].get<double>() + result["preparation"].value("steps", 0.0));
+    rec["status"] = "completed";
+    rec["result"] = std::move(result);
+  } catch (const std::exception& e) {  // input or numerical failure: recorded, the sweep goes on
+    rec["status"] = "failed";
+    rec["error"] = e.what();
+  }
+  wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec["cost"]["wall_s"] = wall;
+  return rec;
+}
+
+}  // namespace
+
+SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
+  if (opt.threads < 1 || opt.threads > 1024) throw InputError("--threads", "must be in [1, 1024]");
+  auto say = [&](const std::string& s) {
+    if (opt.progress) opt.progress(s);
+  };
+  ResultsDatabase db(opt.db_path);
+  const nlohmann::json existing = db.read()["records"];
+  SweepReport rep;
+  rep.jobs = sweep.jobs.size();
+  std::vector<const SweepJob*> queue;
+  for (const SweepJob& j : sweep.jobs) {
+    if (existing.contains(j.key) && is_completed(existing[j.key])) {
+      ++rep.skipped;
+      continue;
+    }
+    queue.push_back(&j);
+  }
+  std::stable_sort(queue.begin(), queue.end(),
+                   [](const SweepJob* a, const SweepJob* b) { return a->predicted_cost > b->predicted_cost; });
+  say(std::to_string(rep.jobs) + " jobs, " + std::to_string(rep.skipped) + " already completed in " + db.path() + ", " +
+      std::to_string(queue.size()) + " to run on " + std::to_string(opt.threads) + " threads");
+  if (opt.dry_run) {
+    for (const SweepJob* j : queue) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, ": %.3g particle-steps", j->predicted_cost);
+      say("  " + describe(*j) + buf);
+    }
+    return rep;
+  }
+
+  std::mutex m;
+  std::condition_variable done_cv;
+  int free_threads = opt.threads;
+  std::size_t next = 0, finished = 0;
+  std::vector<std::thread> workers;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(m);
+  while (finished < queue.size()) {
+    // start jobs while threads are idle: one each while the queue is long, a share at the end
+    while (free_threads > 0 && next < queue.size()) {
+      const std::size_t waiting = queue.size() - next;
+      const int share = std::max(1, static_cast<int>(static_cast<std::size_t>(free_threads) / waiting));
+      const SweepJob* job = queue[next++];
+      free_threads -= share;
+      workers.emplace_back([&, job, share] {
+        double wall = 0.0;
+        const nlohmann::json rec = run_job(*job, share, wall);
+        std::string db_error;
+        try {
+          db.put(job->key, rec);
+        } catch (const std::exception& e) {
+          db_error = e.what();
+        }
+        std::lock_guard<std::mutex> g(m);
+        free_threads += share;
+        ++finished;
+        rep.busy_thread_s += wall * share;
+        const bool ok = rec["status"] == "completed" && db_error.empty();
+        (ok ? rep.completed : rep.failed) += 1;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "[%zu/%zu] ", finished, queue.size());
+        say(buf + describe(*job) + (ok ? ": completed" : ": FAILED: " + rec.value("error", db_error)) + " in " +
+            std::to_string(wall) + " s on " + std::to_string(share) + " thread(s)");
+        done_cv.notify_all();
+      });
+    }
+    done_cv.wait(lock);
+  }
+  lock.unlock();
+  for (auto& w : workers) w.join();
+  rep.makespan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.efficiency = rep.makespan_s > 0 ? rep.busy_thread_s / (rep.makespan_s * opt.threads) : 0.0;
+  return rep;
+}
+
+}  // namespace grainflow

@@ -1,0 +1,167 @@
+#include "grainflow/sweep/sweep_spec.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "grainflow/contact/contact_law.hpp"
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/sim/state_io.hpp"
+
+namespace grainflow {
+
+namespace {
+
+const std::set<std::string> kTopKeys = {"name", "comment", "grid", "points", "run"};
+const std::set<std::string> kRunKeys = {
+    "N",           "strain",   "seeds",      "samples_per_strain",       "nc",           "skin",
+    "restitution", "friction", "kt_over_kn", "pressure_response_strain", "target_error", "min_strain",
+    "max_strain",  "comment"};
+
+void refuse_unknown(const nlohmann::json& obj, const std::set<std::string>& allowed, const std::string& where,
+                    const std::string& source) {
+  for (auto it = obj.begin(); it != obj.end(); ++it)
+    if (!allowed.count(it.key())) {
+      std::string list;
+      for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(where + it.key(), "unknown key in " + source + " (allowed: " + list + ")");
+    }
+}
+
+double number(const nlohmann::json& j, const std::string& field, const std::string& source) {
+  if (!j.is_number()) throw InputError(field, "must be a number in " + source + " (got " + j.dump() + ")");
+  return j.get<double>();
+}
+
+std::vector<double> numbers(const nlohmann::json& j, const std::string& field, const std::string& source) {
+  if (!j.is_array() || j.empty()) throw InputError(field, "must be a non-empty list of numbers in " + source);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < j.size(); ++k) out.push_back(number(j[k], field + "[" + std::to_string(k) + "]", source));
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json job_parameters(const ShearRunSpec& s) {
+  return {{"I", s.inertial_number},
+          {"K", s.softness},
+          {"N", s.n},
+          {"strain", s.strain},
+          {"seed", s.seed},
+          {"samples_per_strain", s.samples_per_strain},
+          {"nc", s.steps_per_collision},
+          {"skin", s.skin},
+          {"restitution", s.restitution},
+          {"friction", s.friction},
+          {"kt_over_kn", s.kt_over_kn},
+          {"pressure_response_strain", s.response_strain},
+          {"target_error", s.target_error},
+          {"min_strain", s.min_strain},
+          {"max_strain", s.max_strain}};
+}
+
+double predicted_particle_steps(const ShearRunSpec& s) {
+  const double m_eff = std::numbers::pi * 0.4 * 0.4 / 2.0;  // two d = 0.8 disks
+  const double zeta = damping_ratio_for_restitution(s.restitution);
+  const double dt = clipped_duration_times_w0(zeta) * std::sqrt(m_eff * s.softness) / s.steps_per_collision;
+  const double strain = s.target_error > 0.0 ? s.max_strain : s.strain;
+  const double steps = 30.0 / dt + strain / (s.inertial_number * dt);
+  return static_cast<double>(s.n) * steps;
+}
+
+SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError("sweep", source + " must hold a JSON object");
+  refuse_unknown(j, kTopKeys, "", source);
+  SweepSpec out;
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
+    throw InputError("name", "a sweep needs a non-empty string \"name\" (" + source + ")");
+  out.name = j["name"].get<std::string>();
+  for (char c : out.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
+      throw InputError("name", "may hold letters, digits, '-' and '_' only (got \"" + out.name + "\")");
+  out.comment = j.value("comment", "");
+
+  // run settings shared by every point
+  ShearRunSpec base;
+  base.strain = 15.0;
+  std::vector<std::uint64_t> seeds{1};
+  const nlohmann::json run = j.value("run", nlohmann::json::object());
+  if (!run.is_object()) throw InputError("run", "must be an object (" + source + ")");
+  refuse_unknown(run, kRunKeys, "run.", source);
+  auto get = [&](const char* key, double& into) {
+    if (run.contains(key)) into = number(run[key], std::string("run.") + key, source);
+  };
+  double n = static_cast<double>(base.n);
+  get("N", n);
+  get("strain", base.strain);
+  get("samples_per_strain", base.samples_per_strain);
+  get("nc", base.steps_per_collision);
+  get("skin", base.skin);
+  get("restitution", base.restitution);
+  get("friction", base.friction);
+  get("kt_over_kn", base.kt_over_kn);
+  get("pressure_response_strain", base.response_strain);
+  get("target_error", base.target_error);
+  get("min_strain", base.min_strain);
+  get("max_strain", base.max_strain);
+  if (!(n >= 2 && n <= 1e7 && n == std::floor(n))) throw InputError("run.N", "must be a whole number in [2, 1e7]");
+  base.n = static_cast<std::size_t>(n);
+  if (run.contains("seeds")) {
+    seeds.clear();
+    for (double s : numbers(run["seeds"], "run.seeds", source)) {
+      if (!(s >= 0 && s == std::floor(s) && s < 9e15)) throw InputError("run.seeds", "seeds are whole numbers >= 0");
+      seeds.push_back(static_cast<std::uint64_t>(s));
+    }
+  }
+
+  // state points: a product grid, an explicit list, or both
+  std::vector<std::pair<double, double>> points;
+  if (j.contains("grid")) {
+    const auto& g = j["grid"];
+    if (!g.is_object()) throw InputError("grid", "must be an object {\"I\": [...], \"K\": [...]}");
+    refuse_unknown(g, {"I", "K"}, "grid.", source);
+    if (!g.contains("I") || !g.contains("K")) throw InputError("grid", "needs both \"I\" and \"K\" lists");
+    for (double I : numbers(g["I"], "grid.I", source))
+      for (double K : numbers(g["K"], "grid.K", source)) points.emplace_back(I, K);
+  }
+  if (j.contains("points")) {
+    if (!j["points"].is_array()) throw InputError("points", "must be a list of {\"I\", \"K\"} objects");
+    for (std::size_t k = 0; k < j["points"].size(); ++k) {
+      const auto& p = j["points"][k];
+      const std::string where = "points[" + std::to_string(k) + "]";
+      if (!p.is_object() || !p.contains("I") || !p.contains("K"))
+        throw InputError(where, "must be {\"I\": ..., \"K\": ...}");
+      refuse_unknown(p, {"I", "K"}, where + ".", source);
+      points.emplace_back(number(p["I"], where + ".I", source), number(p["K"], where + ".K", source));
+    }
+  }
+  if (points.empty()) throw InputError("grid", source + " names no state point (give \"grid\" or \"points\")");
+
+  std::set<std::string> keys;
+  for (const auto& [I, K] : points)
+    for (std::uint64_t seed : seeds) {
+      SweepJob job;
+      job.spec = base;
+      job.spec.inertial_number = I;
+      job.spec.softness = K;
+      job.spec.seed = seed;
+      try {
+        job.spec.validate();
+      } catch (const InputError& e) {
+        // the flag names of `run` become the sweep's keys
+        throw InputError("point (I=" + std::to_string(I) + ", K=" + std::to_string(K) + ")", e.what());
+      }
+      job.key = job_parameters(job.spec).dump();
+      if (!keys.insert(job.key).second)
+        throw InputError("points", "duplicate state point I=" + std::to_string(I) + ", K=" + std::to_string(K) +
+                                       ", seed=" + std::to_string(seed) + " in " + source);
+      job.predicted_cost = predicted_particle_steps(job.spec);
+      out.jobs.push_back(std::move(job));
+    }
+  return out;
+}
+
+SweepSpec load_sweep(const std::string& path) { return parse_sweep(read_json_file(path, "sweep"), path); }
+
+}  // namespace grainflow

@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/sweep/results_database.hpp"
+
+using namespace grainflow;
+
+namespace {
+std::string temp_db(const char* name) {
+  const std::string p = testing::TempDir() + "/" + name;
+  std::remove(p.c_str());
+  return p;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(ResultsDatabase, ConcurrentWritersLoseNoRecord) {
+  const std::string path = temp_db("concurrent.json");
+  std::vector<std::thread> writers;
+  for (int w = 0; w < 4; ++w)
+    writers.emplace_back([&, w] {
+      ResultsDatabase db(path);  // each writer opens the file on its own
+      for (int k = 0; k < 15; ++k) {
+        const std::string key = std::to_string(w * 100 + k);  // (GCC 12 misreads "w" + to_string: -Wrestrict)
+        db.put(key, {{"status", "completed"}, {"k", k}});
+      }
+    });
+  for (auto& t : writers) t.join();
+  const nlohmann::json db = ResultsDatabase(path).read();
+  EXPECT_EQ(db["records"].size(), 60u);
+  EXPECT_EQ(db["schema"], kDatabaseSchema);
+}
+
+TEST(ResultsDatabase, CorruptFileIsRefusedAndLeftUntouched) {
+  const std::string path = temp_db("corrupt.json");
+  std::ofstream(path) << "{\"schema\": \"grainflow.db/1\", \"records\": {\"a\": ";  // truncated
+  const std::string before = slurp(path);
+  try {
+    ResultsDatabase db(path);
+    FAIL() << "a truncated database was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("left untouched"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slurp(path), before);
+}
+
+TEST(ResultsDatabase, MergeKeepsCompletedRecordsAndDuplicatesNothing) {
+  const std::string a = temp_db("merge_a.json"), b = temp_db("merge_b.json");
+  ResultsDatabase da(a), dbb(b);
+  da.put("x", {{"status", "completed"}, {"v", 1}});
+  dbb.put("x", {{"status", "failed"}});
+  dbb.put("y", {{"status", "completed"}, {"v", 2}});
+  EXPECT_EQ(da.merge_from(dbb.read()), 1u);
+  EXPECT_EQ(da.merge_from(dbb.read()), 0u);  // twice: nothing new
+  const nlohmann::json m = da.read();
+  EXPECT_EQ(m["records"].size(), 2u);
+  EXPECT_EQ(m["records"]["x"]["v"], 1);
+}
+
+TEST(ResultsDatabase, UnwritablePathIsRefusedUpFront) {
+  EXPECT_THROW(ResultsDatabase("/proc/no-such-dir/db.json"), InputError);
+}

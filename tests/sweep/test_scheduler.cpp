@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "grainflow/sweep/results_database.hpp"
+#include "grainflow/sweep/scheduler.hpp"
+
+using namespace grainflow;
+
+TEST(Scheduler, RunsEveryJobRecordsFailuresAndSkipsCompletedOnReRun) {
+  const std::string path = testing::TempDir() + "/sched.json";
+  std::remove(path.c_str());
+  // two small points, and one whose cell is too small for its grains: it must fail, recorded
+  const SweepSpec ok = parse_sweep(nlohmann::json::parse(R"({"name": "s", "grid": {"I": [0.2, 0.4], "K": [1e-3]},
+      "run": {"N": 150, "strain": 0.5}})"),
+                                   "t");
+  SweepSpec sweep = ok;
+  SweepJob bad = ok.jobs[0];
+  bad.spec.n = 3;
+  bad.key = job_parameters(bad.spec).dump();
+  sweep.jobs.push_back(bad);
+  SweepOptions opt;
+  opt.threads = 2;
+  opt.db_path = path;
+  const SweepReport first = run_sweep(sweep, opt);
+  EXPECT_EQ(first.completed, 2u);
+  EXPECT_EQ(first.failed, 1u);
+  EXPECT_GT(first.efficiency, 0.0);
+  EXPECT_LE(first.efficiency, 1.0 + 1e-9);
+  const nlohmann::json db = ResultsDatabase(path).read();
+  ASSERT_EQ(db["records"].size(), 3u);
+  EXPECT_EQ(db["records"][bad.key]["status"], "failed");
+  EXPECT_FALSE(db["records"][bad.key]["error"].get<std::string>().empty());
+  for (const auto& j : ok.jobs) {
+    const auto& r = db["records"][j.key];
+    EXPECT_EQ(r["status"], "completed");
+    EXPECT_GT(r["cost"]["measured_particle_steps"].get<double>(), 0.0);
+    EXPECT_GT(r["cost"]["predicted_particle_steps"].get<double>(), 0.0);
+    EXPECT_TRUE(r["result"]["observables"].contains("F"));
+  }
+  // again: the completed jobs are skipped, the failed one is tried again
+  const SweepReport second = run_sweep(sweep, opt);
+  EXPECT_EQ(second.skipped, 2u);
+  EXPECT_EQ(second.failed, 1u);
+  EXPECT_EQ(ResultsDatabase(path).read()["records"].size(), 3u);
+}

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/sweep/sweep_spec.hpp"
+
+using namespace grainflow;
+
+namespace {
+std::string error_of(const nlohmann::json& j) {
+  try {
+    parse_sweep(j, "test.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SweepSpec, ExpandsGridPointsAndSeedsIntoJobs) {
+  const SweepSpec s = parse_sweep(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1, 0.2], "K": [1e-3]},
+      "points": [{"I": 0.5, "K": 1e-4}], "run": {"N": 500, "strain": 2, "seeds": [1, 2]}})"),
+                                  "test.json");
+  ASSERT_EQ(s.jobs.size(), 6u);
+  EXPECT_EQ(s.jobs[0].spec.n, 500u);
+  EXPECT_EQ(s.jobs[0].spec.strain, 2.0);
+  EXPECT_EQ(s.jobs[5].spec.softness, 1e-4);
+  EXPECT_EQ(s.jobs[5].spec.seed, 2u);
+  EXPECT_NE(s.jobs[0].key, s.jobs[1].key);
+  // the cost model: a stiffer or slower point costs more
+  EXPECT_GT(s.jobs[4].predicted_cost, s.jobs[0].predicted_cost * 0.1);
+  EXPECT_GT(parse_sweep(nlohmann::json::parse(R"({"name": "a", "points": [{"I": 0.01, "K": 1e-3}]})"), "x")
+                .jobs[0]
+                .predicted_cost,
+            parse_sweep(nlohmann::json::parse(R"({"name": "a", "points": [{"I": 0.1, "K": 1e-3}]})"), "x")
+                .jobs[0]
+                .predicted_cost);
+}
+
+TEST(SweepSpec, RefusesUnknownKeysOutOfRangeValuesAndDuplicates) {
+  EXPECT_NE(
+      error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1], "K": [1e-3]}, "runn": {}})")).find("runn"),
+      std::string::npos);
+  EXPECT_NE(error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1], "K": [1e-3]}, "run": {"NN": 3}})"))
+                .find("run.NN"),
+            std::string::npos);
+  const std::string range = error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [-0.1], "K": [1e-3]}})"));
+  EXPECT_NE(range.find("--I"), std::string::npos) << range;
+  EXPECT_NE(range.find("(0, 10]"), std::string::npos) << range;
+  EXPECT_NE(
+      error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1, 0.1], "K": [1e-3]}})")).find("duplicate"),
+      std::string::npos);
+  EXPECT_NE(error_of(nlohmann::json::parse(R"({"name": "t"})")).find("no state point"), std::string::npos);
+  EXPECT_NE(error_of(nlohmann::json::parse(R"({"grid": {"I": [0.1], "K": [1e-3]}})")).find("name"), std::string::npos);
+}
+
+TEST(SweepSpec, MalformedJsonNamesLineAndColumn) {
+  const std::string path = testing::TempDir() + "/bad_sweep.json";
+  std::ofstream(path) << "{\n  \"name\": \"t\",\n  \"grid\": {\"I\": [0.1,, 0.2]}\n}\n";
+  try {
+    load_sweep(path);
+    FAIL() << "accepted malformed JSON";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
+TEST(SweepSpec, ShippedSweepsAreValid) {
+  for (const char* name : {"smoke", "quick", "paper"}) {
+    const SweepSpec s = load_sweep(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/" + name + ".json");
+    EXPECT_EQ(s.name, name);
+    EXPECT_FALSE(s.jobs.empty());
+  }
+  EXPECT_EQ(load_sweep(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/paper.json").jobs.size(), 30u);
+  EXPECT_GE(load_sweep(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/smoke.json").jobs.size(), 4u);
+}
