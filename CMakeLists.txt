@@ -45,15 +45,20 @@ endif()
 configure_file(include/grainflow/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/grainflow/core/version.hpp @ONLY)
 
 file(GLOB_RECURSE GRAINFLOW_LIB_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/state/*.cpp src/geometry/*.cpp
-     src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp src/sweep/*.cpp)
+     src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp src/sweep/*.cpp src/fit/*.cpp)
 add_library(grainflow_engine STATIC ${GRAINFLOW_LIB_SOURCES})
 target_include_directories(grainflow_engine PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(grainflow_engine PUBLIC OpenMP::OpenMP_CXX Threads::Threads Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE grainflow_warnings)
 
+# GCC 12 reports maybe-uninitialized inside its own AVX-512 intrinsics when Eigen's solvers are
+# inlined (a known false positive); it is silenced for the one file that uses Eigen.
+set_source_files_properties(src/fit/least_squares.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+
 file(GLOB GRAINFLOW_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(grainflow ${GRAINFLOW_APP_SOURCES})
 target_link_libraries(grainflow PRIVATE grainflow_engine CLI11::CLI11 grainflow_warnings)
+target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(GRAINFLOW_BUILD_TESTS)
   enable_testing()

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/version.hpp"
+#include "grainflow/fit/paper_laws.hpp"
 #include "grainflow/sim/shear_run.hpp"
 #include "grainflow/sim/state_io.hpp"
 #include "grainflow/sweep/results_database.hpp"
@@ -69,6 +72,7 @@ grainflow::Progress progress_for(const RunFlags& f) {
 int run_command(RunFlags& f) {
   finish_spec(f);
   grainflow::require_writable(f.out, "--out");  // refuse before any work, leave nothing behind
+  if (!f.spec.snapshot.empty()) grainflow::require_writable(f.spec.snapshot, "--snapshot");
   const nlohmann::json result = grainflow::run_replicas(f.spec, progress_for(f));
   grainflow::write_file_atomically(f.out, result.dump(2) + "\n", "--out");
   if (!f.quiet) {
@@ -268,6 +272,68 @@ int db_export_csv(const DbFlags& f) {
   return 0;
 }
 
+struct FitFlags {
+  std::string db, json;
+  int bootstrap = 1000;
+};
+
+int fit_command(const FitFlags& f) {
+  if (f.bootstrap < 0 || f.bootstrap > 1000000) throw grainflow::InputError("--bootstrap", "must be in [0, 1e6]");
+  if (!f.json.empty()) grainflow::require_writable(f.json, "--json");
+  const nlohmann::json db = grainflow::ResultsDatabase(f.db).read();
+  const nlohmann::json fit = grainflow::fit_paper_laws(db, f.bootstrap);
+  std::cout << grainflow::fit_table(fit);
+  if (!f.json.empty()) grainflow::write_file_atomically(f.json, fit.dump(2) + "\n", "--json");
+  return 0;
+}
+
+struct ReproduceFlags {
+  std::string grid = "quick";
+  int threads = std::max(1, omp_get_num_procs());
+  std::string source_dir = GRAINFLOW_SOURCE_DIR;
+};
+
+// The paper's reproduction in one command: the sweep (resumable), the fit, a snapshot for
+// Fig. 1a, and the figures, all under results/<grid>*.
+int reproduce_command(const ReproduceFlags& f) {
+  if (f.grid != "quick" && f.grid != "paper" && f.grid != "smoke")
+    throw grainflow::InputError("--grid", "must be quick, paper or smoke (got " + f.grid + ")");
+  const std::string base = "results/" + f.grid;
+  std::filesystem::create_directories(base + "/figures");
+  SweepFlags sf;
+  sf.spec = f.source_dir + "/sweeps/" + f.grid + ".json";
+  sf.db = base + ".json";
+  sf.threads = f.threads;
+  const int swept = sweep_command(sf);
+  // the fit: table on stdout and in results/<grid>/fit-table.txt, JSON beside the database
+  const nlohmann::json fit = grainflow::fit_paper_laws(grainflow::ResultsDatabase(sf.db).read(), 1000);
+  const std::string table = grainflow::fit_table(fit);
+  std::cout << table;
+  grainflow::write_file_atomically(base + "/fit-table.txt", table, "fit table");
+  grainflow::write_file_atomically(base + "-fit.json", fit.dump(2) + "\n", "fit");
+  // a snapshot of one state point for Fig. 1a (the paper's: I = 0.01, K = 1e-3), made once
+  const grainflow::SweepSpec sweep = grainflow::load_sweep(sf.spec);
+  const std::string snapshot = base + "/snapshot.xyz";
+  if (!std::filesystem::exists(snapshot)) {
+    grainflow::ShearRunSpec s;
+    s.inertial_number = 0.01;
+    s.softness = 1e-3;
+    s.n = sweep.jobs.empty() ? 1000 : sweep.jobs.front().spec.n;
+    s.strain = 2.0;
+    s.threads = f.threads;
+    s.snapshot = snapshot;
+    std::fprintf(stderr, "grainflow reproduce: snapshot of I = 0.01, K = 1e-3 for Fig. 1a\n");
+    grainflow::write_file_atomically(base + "/snapshot-run.json", grainflow::run_shear(s).dump(1), "snapshot");
+  }
+  const std::string cmd = "/usr/bin/python3 '" + f.source_dir + "/tools/figures.py' '" + sf.db + "' --fit '" + base +
+                          "-fit.json' --snapshot '" + snapshot + "' --out '" + base + "/figures'";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "grainflow reproduce: the figures failed (%s)\n", cmd.c_str());
+    return 1;
+  }
+  return swept;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -285,6 +351,8 @@ int main(int argc, char** argv) {
                   "samples per strain unit (the paper: 20), in (0, 1e4]")
       ->capture_default_str();
   run->add_option("--out", run_flags.out, "output JSON path")->capture_default_str();
+  run->add_option("--snapshot", run_flags.spec.snapshot,
+                  "write the final state as extended XYZ for OVITO (grains; contacts in FILE.contacts.xyz)");
   run->add_option("--target-error", run_flags.spec.target_error,
                   "stop once F, dv_over_gd, A and Psi_gd have relative errors below this, in (0, 1]; "
                   "0: run exactly --strain")
@@ -332,6 +400,20 @@ int main(int argc, char** argv) {
   db_csv_cmd->add_option("DB", db_flags.db, "database")->required();
   db_csv_cmd->add_option("--out", db_flags.out, "CSV path (default: standard output)");
 
+  FitFlags fit_flags;
+  CLI::App* fit = app.add_subcommand("fit", "fit the paper's scaling laws to a results database");
+  fit->add_option("--db", fit_flags.db, "results database, e.g. results/quick.json")->required();
+  fit->add_option("--json", fit_flags.json, "also write the fit as JSON");
+  fit->add_option("--bootstrap", fit_flags.bootstrap, "bootstrap resamples over records (0: none), in [0, 1e6]")
+      ->capture_default_str();
+
+  ReproduceFlags repro_flags;
+  CLI::App* repro = app.add_subcommand("reproduce", "the paper's reproduction: sweep, fit, snapshot and figures");
+  repro->add_option("--grid", repro_flags.grid, "quick (about 20 min on 2 cores), paper (days), or smoke")
+      ->capture_default_str();
+  repro->add_option("--threads", repro_flags.threads, "thread budget, in [1, 1024]")->capture_default_str();
+  repro->add_option("--source-dir", repro_flags.source_dir, "where sweeps/ and tools/ are")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -347,6 +429,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(run_flags);
     if (*sweep) return sweep_command(sweep_flags);
+    if (*fit) return fit_command(fit_flags);
+    if (*repro) return reproduce_command(repro_flags);
     if (*db_list_cmd) return db_list(db_flags);
     if (*db_show_cmd) return db_show(db_flags);
     if (*db_merge_cmd) return db_merge(db_flags);

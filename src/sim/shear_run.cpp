@@ -10,6 +10,7 @@
 #include "grainflow/core/version.hpp"
 #include "grainflow/sim/flow_measurement.hpp"
 #include "grainflow/sim/preparation.hpp"
+#include "grainflow/sim/snapshot.hpp"
 #include "grainflow/sim/state_io.hpp"
 
 namespace grainflow {
@@ -167,6 +168,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
+  if (!spec.snapshot.empty()) write_snapshot(*sim, spec.snapshot);
   const std::size_t cut = meas.steady_start();
   nlohmann::json measured = meas.results(cut);
   if (!adaptive) reached_error = meas.worst_relative_error(cut);

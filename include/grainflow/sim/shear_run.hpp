@@ -31,6 +31,7 @@ struct ShearRunSpec {
   int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
   std::size_t profile_bins = 10;
   std::string prepared_in, prepared_out;  // reuse / save the compressed packing
+  std::string snapshot;                   // write the final state for OVITO (extended XYZ)
 
   // Throws InputError naming the flag and its allowed range.
   void validate() const;

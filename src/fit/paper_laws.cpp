@@ -1,0 +1,345 @@
+#include "grainflow/fit/paper_laws.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <set>
+
+#include "grainflow/fit/least_squares.hpp"
+
+namespace grainflow {
+
+namespace {
+
+struct Point {
+  double I, K;
+  std::uint64_t seed;
+  const nlohmann::json* obs;
+  const nlohmann::json* pdfs;  // may be null
+};
+
+bool have(const Point& p, const char* name) {
+  const auto& o = (*p.obs)[name];
+  return o.is_object() && o["value"].is_number() && o["stderr"].is_number() && o["stderr"].get<double>() > 0.0;
+}
+double val(const Point& p, const char* name) { return (*p.obs)[name]["value"].get<double>(); }
+double err(const Point& p, const char* name) { return (*p.obs)[name]["stderr"].get<double>(); }
+
+nlohmann::json where(const Point& p, const std::string& reason) {
+  return {{"I", p.I}, {"K", p.K}, {"seed", p.seed}, {"reason", reason}};
+}
+
+// A model row: regressors x, response y and its standard error, or a reason to leave it out.
+struct Row {
+  std::vector<double> x;
+  double y = 0.0, sigma = 0.0;
+  std::string skip;
+};
+using RowOf = std::function<Row(const Point&)>;
+
+struct ParamSpec {
+  std::string name;
+  bool exponentiate;  // a log prefactor reported as exp(value)
+  nlohmann::json paper;
+};
+
+nlohmann::json fit_law(const std::string& law, const std::vector<Point>& pts, const RowOf& row_of,
+                       const std::vector<ParamSpec>& params, int resamples, std::uint64_t seed) {
+  nlohmann::json out = {{"law", law}, {"left_out", nlohmann::json::array()}};
+  std::vector<Row> rows;
+  std::set<double> Ks, Is;
+  for (const Point& p : pts) {
+    Row r = row_of(p);
+    if (!r.skip.empty()) {
+      out["left_out"].push_back(where(p, r.skip));
+      continue;
+    }
+    Ks.insert(p.K);
+    Is.insert(p.I);
+    rows.push_back(std::move(r));
+  }
+  const std::size_t np = params.size();
+  out["points_used"] = rows.size();
+  if (rows.size() < np + 1) {
+    out["message"] = "needs at least " + std::to_string(np + 1) + " usable points, has " + std::to_string(rows.size());
+    return out;
+  }
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(np));
+  Eigen::VectorXd y(X.rows()), s(X.rows());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (std::size_t c = 0; c < np; ++c) X(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)) = rows[k].x[c];
+    y(static_cast<Eigen::Index>(k)) = rows[k].y;
+    s(static_cast<Eigen::Index>(k)) = rows[k].sigma;
+  }
+  const LinearFit f = weighted_least_squares(X, y, s);
+  if (!f.ok) {
+    out["message"] = "the points do not determine the parameters (need distinct I" +
+                     std::string(np > 2 ? " and K" : "") + " values: " + std::to_string(Is.size()) + " I, " +
+                     std::to_string(Ks.size()) + " K)";
+    return out;
+  }
+  const BootstrapInterval b = bootstrap(X, y, s, resamples, seed);
+  for (std::size_t c = 0; c < np; ++c) {
+    const auto k = static_cast<Eigen::Index>(c);
+    double v = f.beta(k), lo = v - f.ci95_halfwidth(static_cast<int>(c)),
+           hi = v + f.ci95_halfwidth(static_cast<int>(c));
+    double blo = b.low[c], bhi = b.high[c];
+    if (params[c].exponentiate) {
+      v = std::exp(v), lo = std::exp(lo), hi = std::exp(hi), blo = std::exp(blo), bhi = std::exp(bhi);
+    }
+    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    out["parameters"][params[c].name] = {{"value", v},
+                                         {"ci95_low", lo},
+                                         {"ci95_high", hi},
+                                         {"bootstrap_low", num(blo)},
+                                         {"bootstrap_high", num(bhi)},
+                                         {"paper", params[c].paper}};
+  }
+  // scatter: rms of the residuals relative to the errors, and relative to the data
+  double rel = 0.0;
+  for (Eigen::Index k = 0; k < X.rows(); ++k) {
+    const double r = y(k) - X.row(k).dot(f.beta);
+    rel += r * r;
+  }
+  out["chi2_reduced"] = f.reduced_chi2();
+  out["dof"] = f.dof;
+  out["rms_residual"] = std::sqrt(rel / static_cast<double>(X.rows()));
+  out["bootstrap_resamples"] = b.resamples;
+  return out;
+}
+
+// ln y = ln c + a ln K + b ln I (the K term optional)
+RowOf log_power_law(const char* name, bool with_K, std::function<double(const Point&)> shift = {}) {
+  return [=](const Point& p) {
+    Row r;
+    if (!have(p, name)) {
+      r.skip = std::string(name) + " not measured";
+      return r;
+    }
+    const double v = val(p, name) - (shift ? shift(p) : 0.0);
+    if (!(v > 0.0)) {
+      r.skip = std::string(name) + (shift ? " - 1" : "") + " is not positive";
+      return r;
+    }
+    r.x = {1.0};
+    if (with_K) r.x.push_back(std::log(p.K));
+    r.x.push_back(std::log(p.I));
+    r.y = std::log(v);
+    r.sigma = err(p, name) / v;  // error of ln v
+    return r;
+  };
+}
+
+double F_model(const Point& p) { return 1.0 + 2.5 * std::pow(p.K, -0.25) * std::pow(p.I, 0.75); }
+
+// ln of a PDF rescaled by `scale` (x -> x/scale, p -> p scale) at x, linear between bin
+// centres holding >= 10 counts; NaN outside them
+double log_pdf_at(const nlohmann::json& pdf, double scale, double x) {
+  const auto& e = pdf["edges"];
+  const auto& d = pdf["density"];
+  const auto& c = pdf["counts"];
+  double x0 = NAN, y0 = NAN;
+  for (std::size_t b = 0; b < d.size(); ++b) {
+    if (c[b].get<double>() < 10.0) continue;
+    const double xc = 0.5 * (e[b].get<double>() + e[b + 1].get<double>()) / scale;
+    const double yc = std::log(d[b].get<double>() * scale);
+    if (xc >= x && std::isfinite(x0)) return y0 + (yc - y0) * (x - x0) / (xc - x0);
+    if (xc >= x) return NAN;
+    x0 = xc;
+    y0 = yc;
+  }
+  return NAN;
+}
+
+// How well PDFs rescaled by a modelled width collapse: at each x of a grid, the standard
+// deviation of ln p across records (>= 3 records); the mean of those over the grid.
+nlohmann::json collapse(const std::vector<Point>& pts, const char* pdf_name, const std::vector<double>& grid,
+                        const std::function<double(const Point&)>& scale) {
+  std::vector<double> spreads;
+  for (double x : grid) {
+    double s1 = 0, s2 = 0;
+    int n = 0;
+    for (const Point& p : pts) {
+      if (!p.pdfs || !p.pdfs->contains(pdf_name)) continue;
+      const double y = log_pdf_at((*p.pdfs)[pdf_name]["linear"], scale(p), x);
+      if (!std::isfinite(y)) continue;
+      s1 += y;
+      s2 += y * y;
+      ++n;
+    }
+    if (n >= 3) spreads.push_back(std::sqrt(std::max(0.0, (s2 - s1 * s1 / n) / (n - 1))));
+  }
+  if (spreads.empty()) return {{"message", "needs PDFs of at least 3 records"}};
+  double m = 0;
+  for (double v : spreads) m += v;
+  return {{"mean_log_spread", m / static_cast<double>(spreads.size())}, {"x", grid}, {"log_spread", spreads}};
+}
+
+}  // namespace
+
+nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint64_t seed) {
+  std::vector<Point> pts;
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& r : db.at("records")) {
+    const auto& p = r.at("parameters");
+    if (r.value("status", "") != "completed") {
+      skipped.push_back(
+          {{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", "run " + r.value("status", "?")}});
+      continue;
+    }
+    const auto& res = r["result"];
+    pts.push_back({p["I"].get<double>(), p["K"].get<double>(), p["seed"].get<std::uint64_t>(), &res["observables"],
+                   res.contains("pdfs") ? &res["pdfs"] : nullptr});
+  }
+  nlohmann::json laws;
+  const nlohmann::json none = nullptr;
+  laws["acceleration"] =
+      fit_law("da_over_dgd2 = c_a K^n_aK I^n_aI", pts, log_power_law("da_over_dgd2", true),
+              {{"c_a", true, none}, {"n_aK", false, -0.25}, {"n_aI", false, -1.25}}, resamples, seed);
+  laws["force"] = fit_law(
+      "F = 1 + alpha K^-1/4 I^3/4", pts,
+      [](const Point& p) {
+        Row r;
+        if (!have(p, "F")) {
+          r.skip = "F not measured";
+          return r;
+        }
+        r.x = {std::pow(p.K, -0.25) * std::pow(p.I, 0.75)};
+        r.y = val(p, "F") - 1.0;
+        r.sigma = err(p, "F");
+        return r;
+      },
+      {{"alpha", false, 2.5}}, resamples, seed);
+  laws["force_free"] =
+      fit_law("F - 1 = alpha' K^a I^b", pts, log_power_law("F", true, [](const Point&) { return 1.0; }),
+              {{"alpha_free", true, 2.5}, {"a", false, -0.25}, {"b", false, 0.75}}, resamples, seed);
+  laws["velocity"] = fit_law("dv_over_gd = c_v I^n_v", pts, log_power_law("dv_over_gd", false),
+                             {{"c_v", true, 0.5}, {"n_v", false, -0.5}}, resamples, seed);
+  laws["velocity_K"] = fit_law("dv_over_gd = c K^m I^n", pts, log_power_law("dv_over_gd", true),
+                               {{"c", true, none}, {"m_vK", false, 0.0}, {"n", false, -0.5}}, resamples, seed);
+  laws["persistence"] = fit_law("Psi_gd = c_Psi I^n_Psi", pts, log_power_law("Psi_gd", false),
+                                {{"c_Psi", true, 0.35}, {"n_Psi", false, 0.5}}, resamples, seed);
+  laws["persistence_K"] = fit_law("Psi_gd = c K^m I^n", pts, log_power_law("Psi_gd", true),
+                                  {{"c", true, none}, {"m_PsiK", false, 0.0}, {"n", false, 0.5}}, resamples, seed);
+  // an exponential tail rescaled by another width keeps its shape: beta' = beta delta f_model / delta f
+  laws["tail"] = fit_law(
+      "beta (force tail rescaled by the modelled delta f)", pts,
+      [](const Point& p) {
+        Row r;
+        if (!have(p, "beta") || !have(p, "F")) {
+          r.skip = "beta or F not measured";
+          return r;
+        }
+        const double ratio = F_model(p) / val(p, "F");
+        r.x = {1.0};
+        r.y = val(p, "beta") * ratio;
+        r.sigma = err(p, "beta") * ratio;
+        return r;
+      },
+      {{"beta", false, 1.4}}, resamples, seed);
+  laws["force_acceleration"] = fit_law(
+      "F - 1 = s A (paper eq. 2: s = 1)", pts,
+      [](const Point& p) {
+        Row r;
+        if (!have(p, "F") || !have(p, "A")) {
+          r.skip = "F or A not measured";
+          return r;
+        }
+        r.x = {val(p, "A")};
+        r.y = val(p, "F") - 1.0;
+        r.sigma = std::hypot(err(p, "F"), err(p, "A"));
+        return r;
+      },
+      {{"s", false, 1.0}}, resamples, seed);
+  laws["acceleration_velocity"] = fit_law(
+      "delta a = c delta v / sqrt(t_c Psi), t_c = sqrt(K) t_i (paper eq. 8)", pts,
+      [](const Point& p) {
+        Row r;
+        if (!have(p, "A") || !have(p, "dv_over_gd") || !have(p, "Psi_gd")) {
+          r.skip = "A, dv_over_gd or Psi_gd not measured";
+          return r;
+        }
+        const double dv = val(p, "dv_over_gd") * p.I, psi = val(p, "Psi_gd") / p.I, tc = std::sqrt(p.K);
+        r.x = {dv / std::sqrt(tc * psi)};
+        r.y = val(p, "A");
+        r.sigma = err(p, "A");
+        return r;
+      },
+      {{"c", false, nullptr}}, resamples, seed);
+
+  // the collapse of the rescaled PDFs (paper's Fig. 4): |f_y| by the modelled delta f, v_y by
+  // the modelled delta v = 0.5 I^-1/2 gd d; also by the measured widths, for comparison
+  const std::vector<double> fgrid = {0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0};
+  const std::vector<double> vgrid = {-2.5, -2.0, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5};
+  laws["collapse"] = {
+      {"law", "spread of ln PDF across records after rescaling (0: perfect collapse)"},
+      {"force_by_modelled_delta_f", collapse(pts, "abs_fy", fgrid, [](const Point& p) { return F_model(p); })},
+      {"force_by_measured_delta_f",
+       collapse(pts, "abs_fy", fgrid, [](const Point& p) { return have(p, "F") ? val(p, "F") : NAN; })},
+      {"velocity_by_modelled_delta_v",
+       collapse(pts, "vy", vgrid, [](const Point& p) { return 0.5 * std::pow(p.I, -0.5) * p.I; })},
+      {"velocity_by_measured_delta_v", collapse(pts, "vy", vgrid, [](const Point& p) {
+         return have(p, "dv_over_gd") ? val(p, "dv_over_gd") * p.I : NAN;
+       })}};
+
+  nlohmann::json out;
+  out["schema"] = "grainflow.fit/1";
+  out["records_used"] = pts.size();
+  out["records_left_out"] = skipped;
+  out["laws"] = laws;
+  // the headline parameters, {"value", "ci95_low", "ci95_high"} or null when a law could not be fitted
+  const std::vector<std::pair<const char*, const char*>> headline = {
+      {"alpha", "force"},  {"n_aK", "acceleration"}, {"n_aI", "acceleration"}, {"c_v", "velocity"},
+      {"n_v", "velocity"}, {"c_Psi", "persistence"}, {"n_Psi", "persistence"}, {"beta", "tail"}};
+  for (const auto& [name, law] : headline) {
+    const auto& l = laws[law];
+    out[name] = l.contains("parameters") ? nlohmann::json{{"value", l["parameters"][name]["value"]},
+                                                          {"ci95_low", l["parameters"][name]["ci95_low"]},
+                                                          {"ci95_high", l["parameters"][name]["ci95_high"]}}
+                                         : nlohmann::json(nullptr);
+  }
+  return out;
+}
+
+std::string fit_table(const nlohmann::json& fit) {
+  std::string s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-62s %-11s %10s  %-23s %8s %6s %8s\n", "law", "parameter", "value", "95% interval",
+                "paper", "points", "chi2/dof");
+  s += buf;
+  for (const auto& [key, law] : fit["laws"].items()) {
+    if (key == "collapse") {
+      for (const char* c : {"force_by_modelled_delta_f", "force_by_measured_delta_f", "velocity_by_modelled_delta_v",
+                            "velocity_by_measured_delta_v"}) {
+        const auto& e = law[c];
+        std::snprintf(buf, sizeof buf, "%-62s %s\n", (std::string("collapse of PDFs, ") + c).c_str(),
+                      e.contains("mean_log_spread")
+                          ? ("mean spread of ln p = " + std::to_string(e["mean_log_spread"].get<double>())).c_str()
+                          : e.value("message", "").c_str());
+        s += buf;
+      }
+      continue;
+    }
+    if (!law.contains("parameters")) {
+      std::snprintf(buf, sizeof buf, "%-62s %s\n", law["law"].get<std::string>().c_str(),
+                    ("not fitted: " + law.value("message", "")).c_str());
+      s += buf;
+      continue;
+    }
+    bool first = true;
+    for (const auto& [name, p] : law["parameters"].items()) {
+      const std::string paper = p["paper"].is_null() ? "-" : std::to_string(p["paper"].get<double>()).substr(0, 6);
+      char ci[64];
+      std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", p["ci95_low"].get<double>(), p["ci95_high"].get<double>());
+      std::snprintf(buf, sizeof buf, "%-62s %-11s %10.4g  %-23s %8s %6zu %8.3g\n",
+                    first ? law["law"].get<std::string>().c_str() : "", name.c_str(), p["value"].get<double>(), ci,
+                    paper.c_str(), law["points_used"].get<std::size_t>(), law["chi2_reduced"].get<double>());
+      s += buf;
+      first = false;
+    }
+    (void)key;
+  }
+  return s;
+}
+
+}  // namespace grainflow

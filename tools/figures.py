@@ -1,0 +1,262 @@
+#!/usr/bin/python3
+"""The paper's figures from a grainflow results database (and, if given, its fit).
+
+    /usr/bin/python3 tools/figures.py results/quick.json [--fit results/quick-fit.json] [--out results/quick/figures]
+
+Writes PNG and PDF per panel: fig1a (with --snapshot: contact forces and velocities), fig1b (PDFs of v_y and |f_y| for several I), fig1c (several K),
+fig2 (F against I at K = 1e-3 with the model line, F against K in an inset), fig3a/fig3b
+(delta v, delta a and Psi against I and against K with the fitted power laws), fig4 (PDFs
+rescaled by the modelled delta v and delta f, with the Gaussian and the exponential).
+Needs matplotlib (Debian: python3-matplotlib; tools/setup.sh installs it)."""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+plt.rcParams.update({"font.size": 9, "axes.linewidth": 0.8, "lines.linewidth": 1.2, "savefig.dpi": 200,
+                     "figure.figsize": (3.4, 2.6), "legend.fontsize": 7, "legend.frameon": False})
+
+
+def points(db):
+    out = []
+    for r in db["records"].values():
+        if r.get("status") != "completed":
+            continue
+        p, res = r["parameters"], r["result"]
+        out.append({"I": p["I"], "K": p["K"], "obs": res["observables"], "pdfs": res["pdfs"]})
+    return sorted(out, key=lambda q: (q["K"], q["I"]))
+
+
+def val(q, name):
+    o = q["obs"].get(name) or {}
+    return o.get("value"), o.get("stderr")
+
+
+def save(fig, outdir, name):
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(outdir, f"{name}.{ext}"))
+    plt.close(fig)
+    print(f"figures: wrote {outdir}/{name}.png/.pdf")
+
+
+def legend(ax, **kw):
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**kw)
+
+
+def centres(pdf):
+    e = pdf["edges"]
+    return [(e[k] + e[k + 1]) / 2 for k in range(len(e) - 1)]
+
+
+def F_model(I, K):
+    return 1 + 2.5 * K ** -0.25 * I ** 0.75
+
+
+def nearest(values, target):
+    return min(values, key=lambda v: abs(math.log(v / target))) if values else None
+
+
+def fig1(pts, outdir):
+    Ks = sorted({q["K"] for q in pts})
+    Kref = nearest(Ks, 1e-3)
+    for tag, sel, label in (("fig1b", [q for q in pts if q["K"] == Kref], lambda q: f"I = {q['I']:g}"),
+                            ("fig1c", [q for q in pts if q["I"] == nearest(sorted({p['I'] for p in pts}), 0.01)],
+                             lambda q: f"K = {q['K']:g}")):
+        if not sel:
+            continue
+        fig, (a, b) = plt.subplots(1, 2, figsize=(6.8, 2.6))
+        cmap = plt.get_cmap("viridis")
+        for k, q in enumerate(sel):
+            c = cmap(k / max(1, len(sel) - 1))
+            v = q["pdfs"]["vy"]["linear"]
+            gd = q["I"]
+            a.semilogy([x / gd for x in centres(v)], [d * gd for d in v["density"]], color=c, label=label(q))
+            f = q["pdfs"]["abs_fy"]["log"] if q["pdfs"]["abs_fy"]["log"]["edges"] else q["pdfs"]["abs_fy"]["linear"]
+            b.semilogy(centres(f), f["density"], color=c, label=label(q))
+        a.set_xlabel(r"$v_y/(\dot\gamma d)$")
+        a.set_ylabel("PDF")
+        b.set_xlabel(r"$|f_y|/(Pd)$")
+        b.set_ylabel("PDF")
+        legend(b)
+        save(fig, outdir, tag)
+
+
+def fig2(pts, fit, outdir):
+    Kref = nearest(sorted({q["K"] for q in pts}), 1e-3)
+    sel = [q for q in pts if q["K"] == Kref and val(q, "F")[0] is not None]
+    if not sel:
+        return
+    fig, ax = plt.subplots()
+    ax.errorbar([q["I"] for q in sel], [val(q, "F")[0] for q in sel], yerr=[val(q, "F")[1] or 0 for q in sel],
+                fmt="o", ms=3, label=f"grainflow, K = {Kref:g}")
+    Is = [10 ** (math.log10(min(q["I"] for q in sel)) + k * 0.05) for k in range(60)]
+    Is = [I for I in Is if I <= 1.0]
+    ax.plot(Is, [F_model(I, Kref) for I in Is], "k-", label=r"paper: $1 + 2.5K^{-1/4}I^{3/4}$")
+    if fit and fit.get("alpha"):
+        al = fit["alpha"]["value"]
+        ax.plot(Is, [1 + al * Kref ** -0.25 * I ** 0.75 for I in Is], "r--", label=rf"fit: $\alpha$ = {al:.2f}")
+    ax.set_xscale("log")
+    ax.set_xlabel("$I$")
+    ax.set_ylabel(r"$\mathcal{F}$")
+    legend(ax, loc="upper left")
+    Iref = nearest(sorted({q["I"] for q in pts}), 0.1)
+    ks = [q for q in pts if q["I"] == Iref and val(q, "F")[0] is not None]
+    if len(ks) > 1:
+        ins = ax.inset_axes([0.62, 0.15, 0.33, 0.33])
+        ins.plot([q["K"] for q in ks], [val(q, "F")[0] for q in ks], "o", ms=2)
+        ins.plot([q["K"] for q in ks], [F_model(Iref, q["K"]) for q in ks], "k-", lw=0.8)
+        ins.set_xscale("log")
+        ins.set_title(f"I = {Iref:g}", fontsize=6)
+        ins.tick_params(labelsize=5)
+    save(fig, outdir, "fig2")
+
+
+def fig3(pts, fit, outdir):
+    quantities = [("dv_over_gd", r"$\delta v/(\dot\gamma d)$", ("velocity", "c_v", "n_v")),
+                  ("da_over_dgd2", r"$\delta a/(d\dot\gamma^2)$", None),
+                  ("Psi_gd", r"$\Psi\dot\gamma$", ("persistence", "c_Psi", "n_Psi"))]
+    Kref = nearest(sorted({q["K"] for q in pts}), 1e-3)
+    fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.4))
+    sel = [q for q in pts if q["K"] == Kref]
+    for ax, (name, label, law) in zip(axes, quantities):
+        xs = [q["I"] for q in sel if val(q, name)[0] is not None]
+        ys = [val(q, name)[0] for q in sel if val(q, name)[0] is not None]
+        es = [val(q, name)[1] or 0 for q in sel if val(q, name)[0] is not None]
+        ax.errorbar(xs, ys, yerr=es, fmt="o", ms=3)
+        laws = (fit or {}).get("laws", {})
+        if name == "da_over_dgd2" and "parameters" in laws.get("acceleration", {}):
+            p = laws["acceleration"]["parameters"]
+            c, nK, nI = p["c_a"]["value"], p["n_aK"]["value"], p["n_aI"]["value"]
+            ax.plot(xs, [c * Kref ** nK * I ** nI for I in xs], "r-", label=f"$I^{{{nI:.2f}}}$")
+        elif law and "parameters" in laws.get(law[0], {}):
+            p = laws[law[0]]["parameters"]
+            c, n = p[law[1]]["value"], p[law[2]]["value"]
+            ax.plot(xs, [c * I ** n for I in xs], "r-", label=f"$I^{{{n:.2f}}}$")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("$I$")
+        ax.set_ylabel(label)
+        legend(ax)
+    save(fig, outdir, "fig3a")
+    fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.4))
+    for ax, (name, label, _) in zip(axes, quantities):
+        for Iref, mk in ((0.01, "o"), (0.1, "s")):
+            I0 = nearest(sorted({q["I"] for q in pts}), Iref)
+            s = [q for q in pts if q["I"] == I0 and val(q, name)[0] is not None]
+            ax.errorbar([q["K"] for q in s], [val(q, name)[0] for q in s], yerr=[val(q, name)[1] or 0 for q in s],
+                        fmt=mk, ms=3, mfc="none" if Iref == 0.1 else None, label=f"I = {I0:g}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("$K$")
+        ax.set_ylabel(label)
+        legend(ax)
+    save(fig, outdir, "fig3b")
+
+
+def fig4(pts, fit, outdir):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(6.8, 2.6))
+    beta = (fit or {}).get("beta") or {"value": 1.4}
+    for q in pts:
+        I, K = q["I"], q["K"]
+        dv = 0.5 * I ** -0.5 * I  # the paper's modelled delta v [d/t_i]
+        df = F_model(I, K)        # the paper's modelled delta f [P d]
+        v = q["pdfs"]["vy"]["linear"]
+        a.semilogy([x / dv for x in centres(v)], [d * dv for d in v["density"]], lw=0.6, alpha=0.6)
+        f = q["pdfs"]["abs_fy"]["linear"]
+        b.semilogy([x / df for x in centres(f)], [d * df for d in f["density"]], lw=0.6, alpha=0.6)
+    xs = [k * 0.05 - 5 for k in range(201)]
+    a.fill_between(xs, [1e-6] * len(xs), [math.exp(-x * x / 2) / math.sqrt(2 * math.pi) for x in xs], color="0.85",
+                   zorder=0, label="normal")
+    xf = [k * 0.05 for k in range(201)]
+    b.fill_between(xf, [1e-6] * len(xf), [math.exp(-beta["value"] * x) for x in xf], color="0.85", zorder=0,
+                   label=rf"$e^{{-{beta['value']:.2f}|f_y|/\delta f}}$")
+    a.set_xlabel(r"$v_y/\delta v$")
+    b.set_xlabel(r"$|f_y|/\delta f$")
+    a.set_ylim(1e-5, 1)
+    b.set_ylim(1e-5, 3)
+    legend(a)
+    legend(b)
+    save(fig, outdir, "fig4")
+
+
+def read_xyz(path):
+    with open(path) as f:
+        n = int(f.readline())
+        meta = f.readline()
+        rows = [f.readline().split() for _ in range(n)]
+    lat = meta.split('Lattice="')[1].split('"')[0].split()
+    info = dict(kv.split("=") for kv in meta.split('"')[-1].split() if "=" in kv)
+    return rows, float(lat[0]), float(lat[4]), info
+
+
+def fig1a(snapshot, outdir):
+    """Contact forces as segments of width ~ |f| (top half) and grain velocities (bottom half)."""
+    from matplotlib.collections import LineCollection
+    grains, lx, ly, info = read_xyz(snapshot)
+    contacts, _, _, _ = read_xyz(snapshot + ".contacts.xyz")
+    gd = float(info.get("shear_rate", 0.0))
+    fig, ax = plt.subplots(figsize=(3.4, 3.4 * ly / lx))
+    segs, widths = [], []
+    fmax = max((float(c[7]) for c in contacts), default=1.0)
+    for c in contacts:
+        x, y, bx, by = map(float, c[1:3] + c[4:6])
+        if y < ly / 2:
+            continue
+        segs.append([(x - bx / 2, y - by / 2), (x + bx / 2, y + by / 2)])
+        widths.append(3.0 * float(c[7]) / fmax)
+    ax.add_collection(LineCollection(segs, linewidths=widths, colors="k"))
+    xs, ys, us, vs = [], [], [], []
+    for g in grains:
+        x, y, vx, vy = float(g[1]), float(g[2]), float(g[5]), float(g[6])
+        if y >= ly / 2:
+            continue
+        xs.append(x)
+        ys.append(y)
+        us.append(vx - gd * (y - ly / 2))  # relative to the mean flow
+        vs.append(vy)
+    ax.quiver(xs, ys, us, vs, angles="xy", scale_units="xy", scale=max(1e-12, 2 * gd) if gd else None, width=0.002)
+    ax.axhline(ly / 2, color="0.5", lw=0.5)
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, ly)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    save(fig, outdir, "fig1a")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("db")
+    ap.add_argument("--fit", help="fit JSON from `grainflow fit --json`")
+    ap.add_argument("--out", help="output folder (default results/<sweep>/figures)")
+    ap.add_argument("--snapshot", help="extended XYZ from `grainflow run --snapshot` for fig1a")
+    args = ap.parse_args()
+    try:
+        db = json.load(open(args.db))
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"figures: error: cannot read {args.db}: {e}")
+    fit = json.load(open(args.fit)) if args.fit else None
+    name = os.path.splitext(os.path.basename(args.db))[0]
+    outdir = args.out or os.path.join(os.path.dirname(args.db) or ".", name, "figures")
+    os.makedirs(outdir, exist_ok=True)
+    pts = points(db)
+    if not pts:
+        sys.exit(f"figures: error: {args.db} holds no completed record")
+    if args.snapshot:
+        fig1a(args.snapshot, outdir)
+    fig1(pts, outdir)
+    fig2(pts, fit, outdir)
+    fig3(pts, fit, outdir)
+    fig4(pts, fit, outdir)
+
+
+if __name__ == "__main__":
+    main()
