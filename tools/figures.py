@@ -153,6 +153,16 @@ def fig3(pts, fit, outdir):
             s = [q for q in pts if q["I"] == I0 and val(q, name)[0] is not None]
             ax.errorbar([q["K"] for q in s], [val(q, name)[0] for q in s], yerr=[val(q, name)[1] or 0 for q in s],
                         fmt=mk, ms=3, mfc="none" if Iref == 0.1 else None, label=f"I = {I0:g}")
+            # the fitted law with its K exponent, at this I
+            laws = (fit or {}).get("laws", {})
+            law = {"dv_over_gd": ("velocity_K", "c", "m_vK", "n"), "Psi_gd": ("persistence_K", "c", "m_PsiK", "n"),
+                   "da_over_dgd2": ("acceleration", "c_a", "n_aK", "n_aI")}[name]
+            if s and "parameters" in laws.get(law[0], {}):
+                p = laws[law[0]]["parameters"]
+                c, m, n = p[law[1]]["value"], p[law[2]]["value"], p[law[3]]["value"]
+                ks = sorted(q["K"] for q in s)
+                ax.plot(ks, [c * k ** m * I0 ** n for k in ks], "r-" if Iref == 0.01 else "r--", lw=0.8,
+                        label=f"$K^{{{m:.2f}}}$" if Iref == 0.01 else None)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("$K$")
