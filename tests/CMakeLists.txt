@@ -8,3 +8,5 @@ gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
 
 # The command line itself: bad input is refused with exit status 2 and no output file.
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_input.sh $<TARGET_FILE:grainflow>)
+# kill -9 during a sweep, repeatedly, then resume: the database equals the uninterrupted one.
+add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/kill_resume.sh $<TARGET_FILE:grainflow>)

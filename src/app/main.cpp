@@ -161,6 +161,7 @@ struct SweepFlags {
   std::string db;
   int threads = std::max(1, omp_get_num_procs());
   bool dry_run = false;
+  double checkpoint_interval = 300.0;
 };
 
 int sweep_command(const SweepFlags& f) {
@@ -169,6 +170,7 @@ int sweep_command(const SweepFlags& f) {
   opt.threads = f.threads;
   opt.db_path = f.db.empty() ? "results/" + sweep.name + ".json" : f.db;
   opt.dry_run = f.dry_run;
+  opt.checkpoint_interval_s = f.checkpoint_interval;
   opt.progress = [](const std::string& s) { std::fprintf(stderr, "grainflow sweep: %s\n", s.c_str()); };
   const grainflow::SweepReport rep = grainflow::run_sweep(sweep, opt);
   if (!f.dry_run)
@@ -351,6 +353,10 @@ int main(int argc, char** argv) {
                   "samples per strain unit (the paper: 20), in (0, 1e4]")
       ->capture_default_str();
   run->add_option("--out", run_flags.out, "output JSON path")->capture_default_str();
+  run->add_option("--checkpoint", run_flags.spec.checkpoint,
+                  "save the full state here every --checkpoint-interval; if it exists, resume from it");
+  run->add_option("--checkpoint-interval", run_flags.spec.checkpoint_interval_s, "wall seconds between checkpoints")
+      ->capture_default_str();
   run->add_option("--snapshot", run_flags.spec.snapshot,
                   "write the final state as extended XYZ for OVITO (grains; contacts in FILE.contacts.xyz)");
   run->add_option("--target-error", run_flags.spec.target_error,
@@ -384,6 +390,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sweep->add_option("--db", sweep_flags.db, "results database (default: results/<sweep name>.json)");
   sweep->add_flag("--dry-run", sweep_flags.dry_run, "list the jobs still to run and their predicted cost");
+  sweep
+      ->add_option("--checkpoint-interval", sweep_flags.checkpoint_interval,
+                   "wall seconds between checkpoints of each running job (in <db>.checkpoints/)")
+      ->capture_default_str();
 
   DbFlags db_flags;
   CLI::App* db = app.add_subcommand("db", "inspect and combine results databases");

@@ -47,6 +47,23 @@ std::vector<double> Autocorrelation::psi(std::size_t first, std::size_t last) co
   return out;
 }
 
+nlohmann::json Autocorrelation::state() const {
+  nlohmann::json j = {{"samples", samples_}, {"active", nlohmann::json::array()}, {"groups", nlohmann::json::array()}};
+  for (const Origin& o : active_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
+  for (const Group& g : groups_) j["groups"].push_back({{"c", g.c}, {"count", g.count}});
+  return j;
+}
+
+void Autocorrelation::restore(const nlohmann::json& j) {
+  samples_ = j.at("samples").get<std::size_t>();
+  active_.clear();
+  for (const auto& o : j.at("active"))
+    active_.push_back({o.at("sample").get<std::size_t>(), o.at("v").get<std::vector<double>>()});
+  groups_.clear();
+  for (const auto& g : j.at("groups"))
+    groups_.push_back({g.at("c").get<std::vector<double>>(), g.at("count").get<std::vector<double>>()});
+}
+
 PersistenceTime persistence_time(const std::vector<double>& psi, double dt, double c) {
   PersistenceTime out;
   if (psi.size() < 2) return out;

@@ -72,4 +72,18 @@ Pdf FineHistogram::log_pdf(double start, double ratio) const {
   return from_edges(fine);
 }
 
+nlohmann::json FineHistogram::state() const {
+  return {{"width", width_},   {"origin", origin_}, {"max_bins", max_bins_}, {"lo", lo_},
+          {"counts", counts_}, {"total", total_},   {"overflow", overflow_}};
+}
+
+FineHistogram FineHistogram::from_state(const nlohmann::json& j) {
+  FineHistogram h(j.at("width").get<double>(), j.at("origin").get<double>(), j.at("max_bins").get<long long>());
+  h.lo_ = j.at("lo").get<long long>();
+  h.counts_ = j.at("counts").get<std::vector<double>>();
+  h.total_ = j.at("total").get<std::uint64_t>();
+  h.overflow_ = j.at("overflow").get<std::uint64_t>();
+  return h;
+}
+
 }  // namespace grainflow

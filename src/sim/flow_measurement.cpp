@@ -275,4 +275,60 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   return out;
 }
 
+nlohmann::json FlowMeasurement::state() const {
+  nlohmann::json j;
+  j["step0"] = step0_;
+  j["steps_seen"] = steps_seen_;
+  j["strain0"] = strain0_;
+  j["sample_step"] = sample_step_;
+  j["series"] = {{"strain", strain_},
+                 {"syy", syy_},
+                 {"sxy", sxy_},
+                 {"sxx", sxx_},
+                 {"mu", mu_},
+                 {"phi", phi_},
+                 {"z", z_},
+                 {"slide", slide_},
+                 {"F", F_},
+                 {"F_abs", F_abs_},
+                 {"mean_abs_fy", mean_abs_fy_},
+                 {"dv", dv_},
+                 {"A", A_},
+                 {"T", T_},
+                 {"ly", ly_}};
+  j["chunks"] = nlohmann::json::array();
+  for (const Chunk& c : chunks_)
+    j["chunks"].push_back(
+        {{"abs_fy", c.abs_fy.state()}, {"vy", c.vy.state()}, {"ay", c.ay.state()}, {"profile", c.profile.state()}});
+  j["acc"] = {acc_sxx_, acc_sxy_, acc_syy_};
+  j["acc_steps"] = acc_steps_;
+  j["psi"] = psi_.state();
+  j["psi_sample_step"] = psi_sample_step_;
+  j["wall"] = wall_;
+  return j;
+}
+
+void FlowMeasurement::restore(const nlohmann::json& j) {
+  step0_ = j.at("step0").get<std::int64_t>();
+  steps_seen_ = j.at("steps_seen").get<std::int64_t>();
+  strain0_ = j.at("strain0").get<double>();
+  sample_step_ = j.at("sample_step").get<std::vector<std::int64_t>>();
+  const auto& s = j.at("series");
+  auto col = [&](const char* k) { return s.at(k).get<std::vector<double>>(); };
+  strain_ = col("strain"), syy_ = col("syy"), sxy_ = col("sxy"), sxx_ = col("sxx"), mu_ = col("mu");
+  phi_ = col("phi"), z_ = col("z"), slide_ = col("slide"), F_ = col("F"), F_abs_ = col("F_abs");
+  mean_abs_fy_ = col("mean_abs_fy"), dv_ = col("dv"), A_ = col("A"), T_ = col("T"), ly_ = col("ly");
+  chunks_.clear();
+  for (const auto& c : j.at("chunks"))
+    chunks_.push_back({FineHistogram::from_state(c.at("abs_fy")), FineHistogram::from_state(c.at("vy")),
+                       FineHistogram::from_state(c.at("ay")), VelocityProfile::from_state(c.at("profile"))});
+  acc_sxx_ = j.at("acc")[0].get<double>();
+  acc_sxy_ = j.at("acc")[1].get<double>();
+  acc_syy_ = j.at("acc")[2].get<double>();
+  acc_steps_ = j.at("acc_steps").get<std::int64_t>();
+  psi_.restore(j.at("psi"));
+  psi_sample_step_ = j.at("psi_sample_step").get<std::vector<std::int64_t>>();
+  wall_ = j.at("wall").get<double>();
+}
+
 }  // namespace grainflow

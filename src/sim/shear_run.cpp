@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -62,12 +65,32 @@ void ShearRunSpec::validate() const {
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
   require_range("samples-per-strain", samples_per_strain, 0.0, 1e4, true);
+  require_range("checkpoint-interval", checkpoint_interval_s, 0.0, 1e7, false, "s");
+  require_range("wall-limit", wall_limit_s, 0.0, 1e9, false, "s (0: none)");
   if (target_error != 0.0) {
     require_range("target-error", target_error, 0.0, 1.0, true);
     require_range("min-strain", min_strain, 0.0, 1e7, true, "strain units");
     require_range("max-strain", max_strain, min_strain, 1e7, false, "strain units (>= --min-strain)");
   }
   if (profile_bins < 2 || profile_bins > 1000) throw InputError("--profile-bins", "must be in [2, 1000]");
+}
+
+nlohmann::json run_parameters(const ShearRunSpec& s) {
+  return {{"I", s.inertial_number},
+          {"K", s.softness},
+          {"N", s.n},
+          {"strain", s.strain},
+          {"seed", s.seed},
+          {"samples_per_strain", s.samples_per_strain},
+          {"nc", s.steps_per_collision},
+          {"skin", s.skin},
+          {"restitution", s.restitution},
+          {"friction", s.friction},
+          {"kt_over_kn", s.kt_over_kn},
+          {"pressure_response_strain", s.response_strain},
+          {"target_error", s.target_error},
+          {"min_strain", s.min_strain},
+          {"max_strain", s.max_strain}};
 }
 
 static SimParams sim_params(const ShearRunSpec& spec) {
@@ -129,6 +152,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
   return sim;
 }
 
+inline constexpr const char* kCheckpointFormat = "grainflow.checkpoint/1";
+
 nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   auto say = [&](const std::string& s) {
     if (progress) progress(s);
@@ -136,14 +161,48 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   const double gd = spec.inertial_number;  // I = gammadot t_i with t_i = d sqrt(rho/P) = 1
   const SimParams params = sim_params(spec);
   nlohmann::json prep_json;
-  std::unique_ptr<Simulation> sim = prepare_shear(spec, prep_json, progress);
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<FlowMeasurement> meas_ptr;
+  std::int64_t k0 = 0, steps0 = 0;
+  double wall_before = 0.0;
+  // a checkpoint of this very run (same version and parameters) is resumed; anything else is refused
+  const nlohmann::json key = {
+      {"format", kCheckpointFormat}, {"version", kVersion}, {"parameters", run_parameters(spec)}};
+  if (!spec.checkpoint.empty() && std::filesystem::exists(spec.checkpoint)) {
+    nlohmann::json cp;
+    try {
+      std::ifstream in(spec.checkpoint, std::ios::binary);
+      cp = nlohmann::json::from_cbor(std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {}));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("checkpoint", spec.checkpoint + " is not a readable checkpoint (" + e.what() +
+                                         "); delete it to start the run afresh");
+    }
+    if (cp.value("key", nlohmann::json()) != key)
+      throw InputError("checkpoint", spec.checkpoint + " was written by another version or for other parameters (" +
+                                         cp.value("key", nlohmann::json()).dump() + "); delete it to start afresh");
+    SavedState grains = state_from_json(cp.at("grains"), spec.checkpoint);
+    sim = std::make_unique<Simulation>(params, std::move(grains.grains), grains.box);
+    sim->restore_exact_state(cp.at("simulation"));
+    meas_ptr = std::make_unique<FlowMeasurement>(
+        *sim, plan_for(spec.inertial_number, spec.softness, sim->dt(), spec.samples_per_strain, spec.profile_bins));
+    meas_ptr->restore(cp.at("measurement"));
+    prep_json = cp.at("preparation");
+    k0 = cp.at("k").get<std::int64_t>();
+    steps0 = cp.at("steps0").get<std::int64_t>();
+    wall_before = cp.at("wall").get<double>();
+    say("resumed from " + spec.checkpoint + " at step " + std::to_string(k0));
+  } else {
+    sim = prepare_shear(spec, prep_json, progress);
+    steps0 = sim->steps();
+    meas_ptr = std::make_unique<FlowMeasurement>(
+        *sim, plan_for(spec.inertial_number, spec.softness, sim->dt(), spec.samples_per_strain, spec.profile_bins));
+  }
+  FlowMeasurement& meas = *meas_ptr;
 
   // shear, measuring as the paper does; with a target error the run stops once F,
   // dv_over_gd, A and Psi_gd all have relative errors below it (within [min, max] strain)
   const double dt = sim->dt();
   const double P = params.pressure.target;
-  FlowMeasurement meas(*sim,
-                       plan_for(spec.inertial_number, spec.softness, dt, spec.samples_per_strain, spec.profile_bins));
   const bool adaptive = spec.target_error > 0.0;
   const double min_strain = adaptive ? spec.min_strain : spec.strain;
   const double max_strain = adaptive ? spec.max_strain : spec.strain;
@@ -151,13 +210,15 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   say("shearing at I = " + std::to_string(spec.inertial_number) + ", dt = " + std::to_string(dt) + ", " +
       std::to_string(steps_for(max_strain)) + " steps at most");
   const auto t_shear = std::chrono::steady_clock::now();
-  const std::int64_t steps0 = sim->steps();
+  auto last_checkpoint = t_shear;
   std::string stop_reason = adaptive ? "max_strain reached" : "strain reached";
   double reached_error = NAN;
   const std::int64_t check_every = std::max<std::int64_t>(1, steps_for(1.0));  // check once per strain unit
-  for (std::int64_t k = 1; k <= steps_for(max_strain); ++k) {
+  for (std::int64_t k = k0 + 1; k <= steps_for(max_strain); ++k) {
     sim->step();
     meas.after_step(*sim);
+    if (spec.progress && k % 1024 == 0)
+      spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
     if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
       reached_error = meas.worst_relative_error(meas.steady_start());
       if (reached_error < spec.target_error) {
@@ -165,9 +226,36 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
         break;
       }
     }
+    // the full state, between two steps, every checkpoint_interval_s of wall time (and at the
+    // wall limit, which then stops the run)
+    const bool out_of_time =
+        spec.wall_limit_s > 0.0 && k % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count() >= spec.wall_limit_s;
+    if (!spec.checkpoint.empty() && k % 64 == 0 &&
+        (out_of_time || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+                            spec.checkpoint_interval_s)) {
+      const double wall_now =
+          wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
+      const nlohmann::json cp = {{"key", key},
+                                 {"k", k},
+                                 {"steps0", steps0},
+                                 {"wall", wall_now},
+                                 {"preparation", prep_json},
+                                 {"grains", state_to_json(*sim, {})},
+                                 {"simulation", sim->exact_state()},
+                                 {"measurement", meas.state()}};
+      const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
+      write_file_atomically(spec.checkpoint, std::string(bytes.begin(), bytes.end()), "checkpoint");
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
+    if (out_of_time)
+      throw RunInterrupted(
+          "wall limit reached at step " + std::to_string(k) +
+          (spec.checkpoint.empty() ? " (no checkpoint: the work is lost)" : "; checkpoint " + spec.checkpoint));
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
+  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
+  if (!spec.checkpoint.empty()) std::filesystem::remove(spec.checkpoint);  // the run is complete
   if (!spec.snapshot.empty()) write_snapshot(*sim, spec.snapshot);
   const std::size_t cut = meas.steady_start();
   nlohmann::json measured = meas.results(cut);
@@ -217,7 +305,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       {"stopped_because", stop_reason}};
   out["measurement_wall_s"] = meas.wall_seconds();
   out["measurement_fraction"] = meas.wall_seconds() / wall;
-  for (const char* key : {"observables", "psi", "pdfs", "velocity_profile", "series"}) out[key] = measured[key];
+  for (const char* part : {"observables", "psi", "pdfs", "velocity_profile", "series"}) out[part] = measured[part];
   return out;
 }
 

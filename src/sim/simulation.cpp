@@ -90,6 +90,12 @@ void Simulation::rebuild_list() {
   const std::vector<std::uint32_t> old_rows = list_.row_start, old_cols = list_.partner;
   list_.build(p_, box_, params_.skin, params_.threads);
   history_.carry_over(old_rows, old_cols, list_.row_start, list_.partner);
+  update_pair_constants();
+  moved_.reset(p_.size());
+  ++list_builds_;
+}
+
+void Simulation::update_pair_constants() {
   const std::size_t n_pairs = list_.pair_count();
   pair_gamma_.resize(n_pairs);
   for (std::size_t k = 0; k < n_pairs; ++k) {
@@ -99,8 +105,6 @@ void Simulation::rebuild_list() {
   pair_fx_.assign(n_pairs, 0.0);
   pair_fy_.assign(n_pairs, 0.0);
   pair_ft_.assign(n_pairs, 0.0);
-  moved_.reset(p_.size());
-  ++list_builds_;
 }
 
 void Simulation::compute_forces(double spring_dt) {
@@ -296,6 +300,79 @@ void Simulation::step() {
   time_ += dt_;
   strain_ += old_box.shear_rate() * dt_;
   ++steps_;
+}
+
+nlohmann::json Simulation::exact_state() const {
+  const Particles& p = p_;
+  nlohmann::json j;
+  j["particles"] = {{"x", p.x},
+                    {"y", p.y},
+                    {"vx", p.vx},
+                    {"vy", p.vy},
+                    {"omega", p.omega},
+                    {"fx", p.fx},
+                    {"fy", p.fy},
+                    {"torque", p.torque},
+                    {"radius", p.radius},
+                    {"inv_mass", p.inv_mass},
+                    {"inv_inertia", p.inv_inertia},
+                    {"id", p.id}};
+  j["box"] = {box_.lx(), box_.ly(), box_.shift(), box_.shear_rate()};
+  j["list"] = {{"row_start", list_.row_start},
+               {"partner", list_.partner},
+               {"owner", list_.owner},
+               {"col_start", list_.col_start},
+               {"col_pair", list_.col_pair}};
+  j["xi"] = history_.xi;
+  j["moved"] = {{"dx", moved_.dx}, {"dy", moved_.dy}, {"strain", moved_.strain}, {"log_dilation", moved_.log_dilation}};
+  const ForceSummary& f = summary_;
+  j["summary"] = {f.contact.xx,   f.contact.xy,   f.contact.yx, f.contact.yy,
+                  f.stiffness_xx, f.stiffness_yy, f.contacts,   f.sliding};
+  j["kinetic"] = {kinetic_.xx, kinetic_.xy, kinetic_.yx, kinetic_.yy};
+  j["clock"] = {{"time", time_}, {"strain", strain_}, {"steps", steps_}, {"list_builds", list_builds_}};
+  j["control"] = {{"mode", static_cast<int>(params_.control)}, {"response_time", params_.pressure.response_time}};
+  return j;
+}
+
+void Simulation::restore_exact_state(const nlohmann::json& j) {
+  const auto& q = j.at("particles");
+  auto col = [&](const char* k) { return q.at(k).get<std::vector<double>>(); };
+  if (q.at("x").size() != p_.size()) throw InputError("checkpoint", "holds a different number of grains");
+  p_.x = col("x"), p_.y = col("y"), p_.vx = col("vx"), p_.vy = col("vy"), p_.omega = col("omega");
+  p_.fx = col("fx"), p_.fy = col("fy"), p_.torque = col("torque"), p_.radius = col("radius");
+  p_.inv_mass = col("inv_mass"), p_.inv_inertia = col("inv_inertia");
+  p_.id = q.at("id").get<std::vector<std::uint32_t>>();
+  const auto& b = j.at("box");
+  box_ = LeesEdwardsBox(b[0].get<double>(), b[1].get<double>(), b[3].get<double>());
+  box_.set_shift(b[2].get<double>());
+  const auto& l = j.at("list");
+  list_.row_start = l.at("row_start").get<std::vector<std::uint32_t>>();
+  list_.partner = l.at("partner").get<std::vector<std::uint32_t>>();
+  list_.owner = l.at("owner").get<std::vector<std::uint32_t>>();
+  list_.col_start = l.at("col_start").get<std::vector<std::uint32_t>>();
+  list_.col_pair = l.at("col_pair").get<std::vector<std::uint32_t>>();
+  history_.xi = j.at("xi").get<std::vector<double>>();
+  const auto& m = j.at("moved");
+  moved_.dx = m.at("dx").get<std::vector<double>>();
+  moved_.dy = m.at("dy").get<std::vector<double>>();
+  moved_.strain = m.at("strain").get<double>();
+  moved_.log_dilation = m.at("log_dilation").get<double>();
+  const auto& s = j.at("summary");
+  summary_.contact = {s[0].get<double>(), s[1].get<double>(), s[2].get<double>(), s[3].get<double>()};
+  summary_.stiffness_xx = s[4].get<double>();
+  summary_.stiffness_yy = s[5].get<double>();
+  summary_.contacts = s[6].get<double>();
+  summary_.sliding = s[7].get<double>();
+  const auto& k = j.at("kinetic");
+  kinetic_ = {k[0].get<double>(), k[1].get<double>(), k[2].get<double>(), k[3].get<double>()};
+  const auto& c = j.at("clock");
+  time_ = c.at("time").get<double>();
+  strain_ = c.at("strain").get<double>();
+  steps_ = c.at("steps").get<std::int64_t>();
+  list_builds_ = c.at("list_builds").get<std::int64_t>();
+  params_.control = static_cast<CellControl>(j.at("control").at("mode").get<int>());
+  params_.pressure.response_time = j.at("control").at("response_time").get<double>();
+  update_pair_constants();  // per-pair constants and slots follow the restored list
 }
 
 }  // namespace grainflow

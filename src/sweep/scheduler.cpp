@@ -1,9 +1,13 @@
 #include "grainflow/sweep/scheduler.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -21,9 +25,22 @@ std::string describe(const SweepJob& j) {
   return buf;
 }
 
-nlohmann::json run_job(const SweepJob& job, int threads, double& wall) {
+// a checkpoint file per job, named by a hash of its key
+std::string checkpoint_path(const std::string& db_path, const std::string& key) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ULL;
+  char name[32];
+  std::snprintf(name, sizeof name, "%016llx.cbor", static_cast<unsigned long long>(h));
+  return db_path + ".checkpoints/" + name;
+}
+
+nlohmann::json run_job(const SweepJob& job, int threads, const std::string& checkpoint, double interval,
+                       std::atomic<double>* progress, double& wall) {
   ShearRunSpec spec = job.spec;
+  spec.progress = progress;
   spec.threads = threads;
+  spec.checkpoint = checkpoint;
+  spec.checkpoint_interval_s = interval;
   nlohmann::json rec = {{"parameters", job_parameters(job.spec)},
                         {"cost", {{"predicted_particle_steps", job.predicted_cost}, {"threads", threads}}}};
   const auto t0 = std::chrono::steady_clock::now();
@@ -51,6 +68,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
     if (opt.progress) opt.progress(s);
   };
   ResultsDatabase db(opt.db_path);
+  std::filesystem::create_directories(opt.db_path + ".checkpoints");
   const nlohmann::json existing = db.read()["records"];
   SweepReport rep;
   rep.jobs = sweep.jobs.size();
@@ -77,6 +95,14 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
 
   std::mutex m;
   std::condition_variable done_cv;
+  // progress: each job's fraction done, and the predicted cost of what is finished
+  std::vector<std::atomic<double>> progress(sweep.jobs.size());
+  const SweepJob* queue_base = sweep.jobs.data();
+  std::vector<const SweepJob*> running;
+  double total_cost = 0.0, done_cost = 0.0;
+  for (const SweepJob* j : queue) total_cost += j->predicted_cost;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto last_report = std::chrono::steady_clock::now();
   int free_threads = opt.threads;
   std::size_t next = 0, finished = 0;
   std::vector<std::thread> workers;
@@ -89,9 +115,11 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       const int share = std::max(1, static_cast<int>(static_cast<std::size_t>(free_threads) / waiting));
       const SweepJob* job = queue[next++];
       free_threads -= share;
+      running.push_back(job);
       workers.emplace_back([&, job, share] {
         double wall = 0.0;
-        const nlohmann::json rec = run_job(*job, share, wall);
+        const nlohmann::json rec = run_job(*job, share, checkpoint_path(db.path(), job->key), opt.checkpoint_interval_s,
+                                           &progress[static_cast<std::size_t>(job - queue_base)], wall);
         std::string db_error;
         try {
           db.put(job->key, rec);
@@ -101,6 +129,8 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         std::lock_guard<std::mutex> g(m);
         free_threads += share;
         ++finished;
+        done_cost += job->predicted_cost;
+        running.erase(std::find(running.begin(), running.end(), job));
         rep.busy_thread_s += wall * share;
         const bool ok = rec["status"] == "completed" && db_error.empty();
         (ok ? rep.completed : rep.failed) += 1;
@@ -111,8 +141,37 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         done_cv.notify_all();
       });
     }
-    done_cv.wait(lock);
+    done_cv.wait_for(lock, std::chrono::seconds(1));
+    // a live line on a terminal, a plain line every 30 s otherwise: done/total, running jobs
+    // with their progress, and an ETA from the cost model and the throughput so far
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_report).count();
+    if (opt.progress && finished < queue.size() && since >= (tty ? 1.0 : 30.0)) {
+      last_report = now;
+      double cost_now = done_cost;
+      std::string line = "[" + std::to_string(finished) + "/" + std::to_string(queue.size()) + " done]";
+      for (const SweepJob* j : running) {
+        const double f = progress[static_cast<std::size_t>(j - queue_base)].load();
+        cost_now += f * j->predicted_cost;
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " I=%g K=%g %.0f%%", j->spec.inertial_number, j->spec.softness, 100.0 * f);
+        line += buf;
+      }
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      char eta[64];
+      if (cost_now > 0.0)
+        std::snprintf(eta, sizeof eta, "; ETA %.0f s", elapsed * (total_cost - cost_now) / cost_now);
+      else
+        std::snprintf(eta, sizeof eta, "; ETA unknown");
+      line += eta;
+      if (tty)
+        std::fprintf(stderr, "\r%-150s", line.c_str());
+      else
+        opt.progress(line);
+      if (tty) std::fflush(stderr);
+    }
   }
+  if (tty && opt.progress) std::fprintf(stderr, "\n");
   lock.unlock();
   for (auto& w : workers) w.join();
   rep.makespan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

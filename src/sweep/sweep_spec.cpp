@@ -43,23 +43,7 @@ std::vector<double> numbers(const nlohmann::json& j, const std::string& field, c
 
 }  // namespace
 
-nlohmann::json job_parameters(const ShearRunSpec& s) {
-  return {{"I", s.inertial_number},
-          {"K", s.softness},
-          {"N", s.n},
-          {"strain", s.strain},
-          {"seed", s.seed},
-          {"samples_per_strain", s.samples_per_strain},
-          {"nc", s.steps_per_collision},
-          {"skin", s.skin},
-          {"restitution", s.restitution},
-          {"friction", s.friction},
-          {"kt_over_kn", s.kt_over_kn},
-          {"pressure_response_strain", s.response_strain},
-          {"target_error", s.target_error},
-          {"min_strain", s.min_strain},
-          {"max_strain", s.max_strain}};
-}
+nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s); }
 
 double predicted_particle_steps(const ShearRunSpec& s) {
   const double m_eff = std::numbers::pi * 0.4 * 0.4 / 2.0;  // two d = 0.8 disks

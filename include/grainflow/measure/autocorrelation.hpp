@@ -6,6 +6,7 @@
 // and the scatter between groups gives an error bar.
 #include <cstddef>
 #include <deque>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace grainflow {
@@ -26,6 +27,9 @@ class Autocorrelation {
   // psi over lags 0 .. max_lag from the groups [first, last): sum of C(L) / sum of C(0),
   // using only lags that every contributing origin has completed
   std::vector<double> psi(std::size_t first_group, std::size_t last_group) const;
+
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& j);  // onto an object made with the same sizes
 
  private:
   struct Origin {

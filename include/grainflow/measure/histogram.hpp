@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace grainflow {
@@ -51,6 +52,10 @@ class FineHistogram {
   Pdf linear_pdf(std::size_t bins) const;
   // bins whose edges grow geometrically by `ratio` from `start` (> origin) to the last value
   Pdf log_pdf(double start, double ratio) const;
+
+  // exact state for checkpoints
+  nlohmann::json state() const;
+  static FineHistogram from_state(const nlohmann::json& j);
 
  private:
   Pdf from_edges(const std::vector<long long>& fine_edges) const;  // absolute bin indices

@@ -2,6 +2,7 @@
 // Time-averaged mean velocity profile <v_x>(y) in bins of the reduced height y/Ly, and its
 // least-squares slope: in steady homogeneous shear it is linear with slope gammadot.
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "grainflow/state/particles.hpp"
@@ -22,6 +23,14 @@ class VelocityProfile {
   double slope(double ly) const;
   // largest deviation of a bin mean from that line [d/t_i]
   double max_deviation(double ly) const;
+
+  nlohmann::json state() const { return {{"sum", sum_}, {"count", count_}}; }
+  static VelocityProfile from_state(const nlohmann::json& j) {
+    VelocityProfile v(j.at("sum").size());
+    v.sum_ = j.at("sum").get<std::vector<double>>();
+    v.count_ = j.at("count").get<std::vector<double>>();
+    return v;
+  }
 
  private:
   std::vector<double> sum_, count_;

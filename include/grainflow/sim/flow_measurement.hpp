@@ -57,6 +57,10 @@ class FlowMeasurement {
   double worst_relative_error(std::size_t first) const;
   double wall_seconds() const { return wall_; }
 
+  // exact state for checkpoints; restore onto an object made for the same plan and grains
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& j);
+
  private:
   struct Chunk {
     FineHistogram abs_fy, vy, ay;

@@ -1,10 +1,12 @@
 #pragma once
 // One state point (I, K): prepare (or load) a packing at P, shear it at gammadot = I / t_i,
 // sample the steady state and return the run's JSON record.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "grainflow/sim/simulation.hpp"
@@ -30,14 +32,28 @@ struct ShearRunSpec {
   double max_strain = 100.0;
   int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
   std::size_t profile_bins = 10;
-  std::string prepared_in, prepared_out;  // reuse / save the compressed packing
-  std::string snapshot;                   // write the final state for OVITO (extended XYZ)
+  std::string prepared_in, prepared_out;    // reuse / save the compressed packing
+  std::string snapshot;                     // write the final state for OVITO (extended XYZ)
+  std::string checkpoint;                   // resume from / save the run's full state here
+  double checkpoint_interval_s = 300.0;     // wall seconds between checkpoints
+  double wall_limit_s = 0.0;                // > 0: checkpoint and stop (RunInterrupted) after this
+  std::atomic<double>* progress = nullptr;  // if set: the fraction of the shear steps done
 
   // Throws InputError naming the flag and its allowed range.
   void validate() const;
 };
 
 using Progress = std::function<void(const std::string&)>;
+
+// A run stopped by its wall limit after writing its checkpoint: run it again to continue.
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Every parameter that changes a run's result, canonically ordered (a database key; what a
+// checkpoint must match to be resumed).
+nlohmann::json run_parameters(const ShearRunSpec& s);
 
 // The packing at P (made, or loaded from spec.prepared_in), sheared from the affine profile,
 // ready to step; `preparation` receives how it was made.

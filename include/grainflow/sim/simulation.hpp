@@ -4,6 +4,7 @@
 // side by side, each on its own threads.
 #include <array>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "grainflow/contact/contact_law.hpp"
@@ -100,6 +101,12 @@ class Simulation {
   }
   void set_shift(double s) { box_.set_shift(s); }
 
+  // Exact state for checkpoints (every column, the list, springs, displacement since the
+  // build, stresses, clocks): restored onto a simulation made with the same parameters, the
+  // run continues bitwise as if it had never stopped.
+  nlohmann::json exact_state() const;
+  void restore_exact_state(const nlohmann::json& j);
+
   // force a rebuild (after the state was changed from outside) and re-evaluate the forces of
   // the present state; idempotent: the springs are not advanced
   void refresh();
@@ -107,6 +114,7 @@ class Simulation {
  private:
   void rebuild_list();
   void sort_grains();
+  void update_pair_constants();  // damping of each pair and its force slots, after a new list
   // pair forces; each spring advances by v_t spring_dt (0: evaluate without advancing)
   void compute_forces(double spring_dt);
   CellRescale cell_rescale();

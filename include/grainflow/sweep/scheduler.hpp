@@ -12,9 +12,10 @@
 namespace grainflow {
 
 struct SweepOptions {
-  int threads = 1;       // the budget
-  std::string db_path;   // results/<name>.json by default
-  bool dry_run = false;  // list the jobs and their predicted cost, run nothing
+  int threads = 1;                       // the budget
+  std::string db_path;                   // results/<name>.json by default
+  bool dry_run = false;                  // list the jobs and their predicted cost, run nothing
+  double checkpoint_interval_s = 300.0;  // each job checkpoints into <db>.checkpoints/
   std::function<void(const std::string&)> progress;
 };
 
