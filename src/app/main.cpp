@@ -11,6 +11,7 @@
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/stop_request.hpp"
 #include "grainflow/core/version.hpp"
 #include "grainflow/fit/paper_laws.hpp"
 #include "grainflow/sim/shear_run.hpp"
@@ -173,6 +174,14 @@ int sweep_command(const SweepFlags& f) {
   opt.checkpoint_interval_s = f.checkpoint_interval;
   opt.progress = [](const std::string& s) { std::fprintf(stderr, "grainflow sweep: %s\n", s.c_str()); };
   const grainflow::SweepReport rep = grainflow::run_sweep(sweep, opt);
+  if (rep.interrupted > 0) {
+    std::fprintf(
+        stderr,
+        "grainflow sweep: interrupted: %zu jobs completed, %zu stopped (their checkpoints are in %s.checkpoints); "
+        "the database is consistent. Run the same command again to resume.\n",
+        rep.completed, rep.interrupted, opt.db_path.c_str());
+    return 130;
+  }
   if (!f.dry_run)
     std::fprintf(
         stderr,
@@ -307,6 +316,7 @@ int reproduce_command(const ReproduceFlags& f) {
   sf.db = base + ".json";
   sf.threads = f.threads;
   const int swept = sweep_command(sf);
+  if (swept == 130) return swept;  // interrupted: nothing to fit yet
   // the fit: table on stdout and in results/<grid>/fit-table.txt, JSON beside the database
   const nlohmann::json fit = grainflow::fit_paper_laws(grainflow::ResultsDatabase(sf.db).read(), 1000);
   const std::string table = grainflow::fit_table(fit);
@@ -424,6 +434,7 @@ int main(int argc, char** argv) {
   repro->add_option("--threads", repro_flags.threads, "thread budget, in [1, 1024]")->capture_default_str();
   repro->add_option("--source-dir", repro_flags.source_dir, "where sweeps/ and tools/ are")->capture_default_str();
 
+  grainflow::install_stop_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -449,6 +460,10 @@ int main(int argc, char** argv) {
   } catch (const grainflow::InputError& e) {
     std::fprintf(stderr, "grainflow: error: %s\n", e.what());
     return kBadInput;
+  } catch (const grainflow::RunInterrupted& e) {
+    std::fprintf(stderr, "grainflow: interrupted: %s; run the same command again (with --checkpoint) to resume\n",
+                 e.what());
+    return 130;
   } catch (const grainflow::SimulationError& e) {
     std::fprintf(stderr, "grainflow: simulation failed: %s\n", e.what());
     return 3;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/stop_request.hpp"
 #include "grainflow/core/version.hpp"
 #include "grainflow/sim/flow_measurement.hpp"
 #include "grainflow/sim/preparation.hpp"
@@ -228,9 +229,11 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
     }
     // the full state, between two steps, every checkpoint_interval_s of wall time (and at the
     // wall limit, which then stops the run)
+    const bool signalled = k % 64 == 0 && stop_requested().load();
     const bool out_of_time =
-        spec.wall_limit_s > 0.0 && k % 64 == 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count() >= spec.wall_limit_s;
+        signalled ||
+        (spec.wall_limit_s > 0.0 && k % 64 == 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count() >= spec.wall_limit_s);
     if (!spec.checkpoint.empty() && k % 64 == 0 &&
         (out_of_time || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
                             spec.checkpoint_interval_s)) {

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/stop_request.hpp"
 #include "grainflow/sweep/results_database.hpp"
 
 namespace grainflow {
@@ -51,6 +52,9 @@ nlohmann::json run_job(const SweepJob& job, int threads, const std::string& chec
         n * (result["steps"].get<double>() + result["preparation"].value("steps", 0.0));
     rec["status"] = "completed";
     rec["result"] = std::move(result);
+  } catch (const RunInterrupted& e) {  // stopped by a signal: not a result; resumes next time
+    rec["status"] = "interrupted";
+    rec["error"] = e.what();
   } catch (const std::exception& e) {  // input or numerical failure: recorded, the sweep goes on
     rec["status"] = "failed";
     rec["error"] = e.what();
@@ -110,6 +114,11 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   std::unique_lock<std::mutex> lock(m);
   while (finished < queue.size()) {
     // start jobs while threads are idle: one each while the queue is long, a share at the end
+    if (stop_requested().load() && next < queue.size()) {  // a signal: start nothing more
+      finished += queue.size() - next;
+      rep.interrupted += queue.size() - next;
+      next = queue.size();
+    }
     while (free_threads > 0 && next < queue.size()) {
       const std::size_t waiting = queue.size() - next;
       const int share = std::max(1, static_cast<int>(static_cast<std::size_t>(free_threads) / waiting));
@@ -121,8 +130,9 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         const nlohmann::json rec = run_job(*job, share, checkpoint_path(db.path(), job->key), opt.checkpoint_interval_s,
                                            &progress[static_cast<std::size_t>(job - queue_base)], wall);
         std::string db_error;
+        const bool interrupted = rec["status"] == "interrupted";
         try {
-          db.put(job->key, rec);
+          if (!interrupted) db.put(job->key, rec);
         } catch (const std::exception& e) {
           db_error = e.what();
         }
@@ -133,7 +143,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         running.erase(std::find(running.begin(), running.end(), job));
         rep.busy_thread_s += wall * share;
         const bool ok = rec["status"] == "completed" && db_error.empty();
-        (ok ? rep.completed : rep.failed) += 1;
+        (interrupted ? rep.interrupted : ok ? rep.completed : rep.failed) += 1;
         char buf[96];
         std::snprintf(buf, sizeof buf, "[%zu/%zu] ", finished, queue.size());
         say(buf + describe(*job) + (ok ? ": completed" : ": FAILED: " + rec.value("error", db_error)) + " in " +

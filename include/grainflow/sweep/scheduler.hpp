@@ -21,6 +21,7 @@ struct SweepOptions {
 
 struct SweepReport {
   std::size_t jobs = 0, skipped = 0, completed = 0, failed = 0;
+  std::size_t interrupted = 0;  // stopped by SIGINT/SIGTERM (checkpointed) or never started
   double makespan_s = 0.0;
   double busy_thread_s = 0.0;  // sum over jobs of wall time x threads
   double efficiency = 0.0;     // busy_thread_s / (makespan x threads)
