@@ -12,3 +12,5 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_inpu
 add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/kill_resume.sh $<TARGET_FILE:grainflow>)
 # SIGINT: checkpoint, consistent database, exit 130 with how to resume; a re-run completes.
 add_test(NAME cli.sigint_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/sigint_resume.sh $<TARGET_FILE:grainflow>)
+# two processes writing one database at once lose nothing
+add_test(NAME cli.two_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/two_writers.sh $<TARGET_FILE:grainflow>)
