@@ -8,17 +8,7 @@ namespace grainflow {
 
 void FineHistogram::merge(const FineHistogram& o) {
   if (o.width_ != width_ || o.origin_ != origin_) throw std::invalid_argument("histograms differ in binning");
-  for (std::size_t k = 0; k < o.counts_.size(); ++k) {
-    const long long b = o.lo_ + static_cast<long long>(k);
-    if (counts_.empty()) lo_ = b;
-    if (b < lo_) {
-      counts_.insert(counts_.begin(), static_cast<std::size_t>(lo_ - b), 0.0);
-      lo_ = b;
-    }
-    const auto j = static_cast<std::size_t>(b - lo_);
-    if (j >= counts_.size()) counts_.resize(j + 1, 0.0);
-    counts_[j] += o.counts_[k];
-  }
+  for (std::size_t k = 0; k < o.counts_.size(); ++k) slot(o.lo_ + static_cast<long long>(k)) += o.counts_[k];
   total_ += o.total_;
   overflow_ += o.overflow_;
 }

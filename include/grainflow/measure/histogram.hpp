@@ -31,15 +31,7 @@ class FineHistogram {
       ++overflow_;
       return;
     }
-    const auto b = static_cast<long long>(u);
-    if (counts_.empty()) lo_ = b;
-    if (b < lo_) {
-      counts_.insert(counts_.begin(), static_cast<std::size_t>(lo_ - b), 0.0);
-      lo_ = b;
-    }
-    const auto k = static_cast<std::size_t>(b - lo_);
-    if (k >= counts_.size()) counts_.resize(k + 1, 0.0);
-    counts_[k] += 1.0;
+    slot(static_cast<long long>(u)) += 1.0;
     ++total_;
   }
   void merge(const FineHistogram& other);  // same width and origin
@@ -58,6 +50,17 @@ class FineHistogram {
   static FineHistogram from_state(const nlohmann::json& j);
 
  private:
+  // the count of absolute bin b, growing the stored range to include it
+  double& slot(long long b) {
+    if (counts_.empty()) lo_ = b;
+    if (b < lo_) {
+      counts_.insert(counts_.begin(), static_cast<std::size_t>(lo_ - b), 0.0);
+      lo_ = b;
+    }
+    const auto k = static_cast<std::size_t>(b - lo_);
+    if (k >= counts_.size()) counts_.resize(k + 1, 0.0);
+    return counts_[k];
+  }
   Pdf from_edges(const std::vector<long long>& fine_edges) const;  // absolute bin indices
   double count(long long b) const {
     return b >= lo_ && b - lo_ < static_cast<long long>(counts_.size()) ? counts_[static_cast<std::size_t>(b - lo_)]
