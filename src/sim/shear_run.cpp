@@ -39,15 +39,12 @@ std::string utc_now() {
 }
 
 // what a prepared packing depends on: reuse is refused if any differs
+// (the run's parameters that are fixed before shearing starts)
 nlohmann::json packing_key(const ShearRunSpec& s) {
-  return {{"N", s.n},
-          {"K", s.softness},
-          {"seed", s.seed},
-          {"restitution", s.restitution},
-          {"friction", s.friction},
-          {"kt_over_kn", s.kt_over_kn},
-          {"nc", s.steps_per_collision},
-          {"skin", s.skin}};
+  const nlohmann::json all = run_parameters(s);
+  nlohmann::json key;
+  for (const char* k : {"N", "K", "seed", "restitution", "friction", "kt_over_kn", "nc", "skin"}) key[k] = all.at(k);
+  return key;
 }
 
 }  // namespace

@@ -40,5 +40,19 @@ if [ "$rc" -ne 2 ] || ! printf '%s' "$msg" | grep -q -- "--out"; then
 else
   echo "ok: unwritable --out -> $msg"
 fi
+# a packing made for other parameters is refused, naming both parameter sets
+"$bin" run --quiet --N 200 --I 0.3 --strain 0.2 --prepared-out "$work/pack.json" --out "$work/first.json" || fail=1
+msg=$("$bin" run --quiet --N 200 --K 1e-4 --I 0.3 --strain 0.2 --prepared-in "$work/pack.json" --out "$work/x.json" 2>&1 >/dev/null)
+rc=$?
+if [ "$rc" -ne 2 ] || ! printf '%s' "$msg" | grep -q -- "--prepared-in" || [ -e "$work/x.json" ]; then
+  echo "FAIL: mismatched packing -> rc=$rc msg=[$msg]"
+  fail=1
+else
+  echo "ok: mismatched packing -> $msg"
+fi
+"$bin" run --quiet --N 200 --I 0.3 --strain 0.2 --prepared-in "$work/pack.json" --out "$work/second.json" || {
+  echo "FAIL: a matching packing was not reused"
+  fail=1
+}
 [ "$fail" -eq 0 ] && echo "cli bad input: all refused as documented"
 exit $fail
