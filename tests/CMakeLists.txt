@@ -4,7 +4,9 @@ add_executable(grainflow_tests ${GRAINFLOW_TEST_SOURCES})
 target_link_libraries(grainflow_tests PRIVATE grainflow_engine GTest::gtest_main grainflow_warnings)
 target_compile_definitions(grainflow_tests PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
-gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# ctest -j2 runs two 2-thread tests on 2 cores: threads that spin at OpenMP barriers would then
+# starve the ones with work (measured: a 23 s test took over 10 minutes), so tests block instead
+gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 # The command line itself: bad input is refused with exit status 2 and no output file.
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_input.sh $<TARGET_FILE:grainflow>)
@@ -12,5 +14,7 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_inpu
 add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/kill_resume.sh $<TARGET_FILE:grainflow>)
 # SIGINT: checkpoint, consistent database, exit 130 with how to resume; a re-run completes.
 add_test(NAME cli.sigint_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/sigint_resume.sh $<TARGET_FILE:grainflow>)
+# unwritable or corrupt database, a full disk, a blow-up, an unstable time step: clear errors, nothing lost
+add_test(NAME cli.faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_faults.sh $<TARGET_FILE:grainflow>)
 # two processes writing one database at once lose nothing
 add_test(NAME cli.two_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/two_writers.sh $<TARGET_FILE:grainflow>)

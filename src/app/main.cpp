@@ -49,6 +49,12 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
   cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
   cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")->capture_default_str();
+  cmd.add_option("--polydispersity", s.polydispersity,
+                 "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
+      ->capture_default_str();
+  cmd.add_option("--max-overlap", s.max_overlap,
+                 "blow-up limit: an overlap above this fraction of the smaller diameter stops the run, in (0, 1]")
+      ->capture_default_str();
   cmd.add_option("--pressure-response", s.response_strain,
                  "response time of the height control [strain units], in (0, 1000]")
       ->capture_default_str();
@@ -74,6 +80,7 @@ int run_command(RunFlags& f) {
   finish_spec(f);
   grainflow::require_writable(f.out, "--out");  // refuse before any work, leave nothing behind
   if (!f.spec.snapshot.empty()) grainflow::require_writable(f.spec.snapshot, "--snapshot");
+  if (f.spec.failure_state.empty()) f.spec.failure_state = f.out + ".failed-state.json";  // if it blows up
   const nlohmann::json result = grainflow::run_replicas(f.spec, progress_for(f));
   grainflow::write_file_atomically(f.out, result.dump(2) + "\n", "--out");
   if (!f.quiet) {
@@ -181,6 +188,13 @@ int sweep_command(const SweepFlags& f) {
         "the database is consistent. Run the same command again to resume.\n",
         rep.completed, rep.interrupted, opt.db_path.c_str());
     return 130;
+  }
+  if (!rep.db_error.empty()) {
+    std::fprintf(stderr,
+                 "grainflow: error: %s; %zu finished result(s) could not be saved and %zu job(s) were not started; "
+                 "the database keeps every record saved before. Free space and run the same command again.\n",
+                 rep.db_error.c_str(), rep.unsaved, rep.not_started);
+    return kBadInput;
   }
   if (!f.dry_run)
     std::fprintf(

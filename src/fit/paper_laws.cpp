@@ -188,6 +188,12 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
       continue;
     }
     const auto& res = r["result"];
+    // a run with no steady state (drifting halves, docs/robustness.md) measures no law
+    const nlohmann::json* drift = res.contains("steady_state") ? &res["steady_state"] : nullptr;
+    if (drift && drift->contains("drift") && !(*drift)["drift"].value("stationary", true)) {
+      skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", "no steady state (drift)"}});
+      continue;
+    }
     pts.push_back({p["I"].get<double>(), p["K"].get<double>(), p["seed"].get<std::uint64_t>(), &res["observables"],
                    res.contains("pdfs") ? &res["pdfs"] : nullptr});
   }

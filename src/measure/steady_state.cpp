@@ -1,6 +1,9 @@
 #include "grainflow/measure/steady_state.hpp"
 
+#include <cmath>
 #include <limits>
+
+#include "grainflow/measure/block_average.hpp"
 
 namespace grainflow {
 
@@ -25,6 +28,19 @@ std::size_t mser_truncation(const std::vector<double>& s) {
     }
   }
   return best;
+}
+
+HalfComparison compare_halves(const std::vector<double>& s, std::size_t start) {
+  HalfComparison c;
+  if (start >= s.size() || s.size() - start < 32) return c;  // too short to tell (16 per half)
+  const std::size_t half = (s.size() - start) / 2;
+  const BlockEstimate a = block_average(std::vector<double>(s.begin() + start, s.begin() + start + half));
+  const BlockEstimate b = block_average(std::vector<double>(s.begin() + start + half, s.begin() + start + 2 * half));
+  c.first = a.mean;
+  c.second = b.mean;
+  const double se = std::hypot(a.stderr_, b.stderr_);
+  c.z = se > 0.0 ? std::abs(b.mean - a.mean) / se : (a.mean == b.mean ? 0.0 : INFINITY);
+  return c;
 }
 
 }  // namespace grainflow

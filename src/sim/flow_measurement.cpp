@@ -134,6 +134,19 @@ std::size_t FlowMeasurement::steady_start() const {
   return std::max({mser_truncation(syy_), mser_truncation(phi_), mser_truncation(F_), mser_truncation(dv_)});
 }
 
+nlohmann::json FlowMeasurement::drift(std::size_t first) const {
+  nlohmann::json series = nlohmann::json::object();
+  bool stationary = true;
+  const std::pair<const char*, const std::vector<double>*> named[] = {
+      {"sigma_yy_over_P", &syy_}, {"phi", &phi_}, {"F", &F_}, {"dv_over_gd", &dv_}};
+  for (const auto& [name, s] : named) {
+    const HalfComparison c = compare_halves(*s, first);
+    series[name] = {{"first_half", c.first}, {"second_half", c.second}, {"z", c.z}};
+    stationary = stationary && c.z < kDriftZ;
+  }
+  return {{"stationary", stationary}, {"threshold_z", kDriftZ}, {"halves", series}};
+}
+
 std::size_t FlowMeasurement::first_psi_group(std::size_t first_sample) const {
   if (first_sample == 0) return 0;
   const std::int64_t cut = first_sample < sample_step_.size() ? sample_step_[first_sample] : steps_seen_;

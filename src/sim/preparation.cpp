@@ -62,7 +62,7 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
   return gas;
 }
 
-CompressionReport compress_to_pressure(Simulation& sim, double max_time) {
+CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits) {
   sim.set_shear_rate(0.0);
   sim.set_control(CellControl::IsotropicXY);
   PressureControl pc = sim.params().pressure;
@@ -85,6 +85,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time) {
     rep.sigma_xx_over_P = sxx / static_cast<double>(window_steps) / target;
     rep.sigma_yy_over_P = syy / static_cast<double>(window_steps) / target;
     rep.kinetic_energy_per_grain = sim.kinetic_energy() / static_cast<double>(sim.particles().size());
+    if (const HealthCheck h = check_health(sim, limits); !h.problem.empty()) throw SimulationError(h.problem);
     if (std::abs(rep.sigma_xx_over_P - 1.0) < 0.01 && std::abs(rep.sigma_yy_over_P - 1.0) < 0.01 &&
         rep.kinetic_energy_per_grain < 1e-5) {
       rep.converged = true;

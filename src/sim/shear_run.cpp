@@ -7,12 +7,14 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/stop_request.hpp"
 #include "grainflow/core/version.hpp"
 #include "grainflow/sim/flow_measurement.hpp"
+#include "grainflow/sim/health_check.hpp"
 #include "grainflow/sim/preparation.hpp"
 #include "grainflow/sim/snapshot.hpp"
 #include "grainflow/sim/state_io.hpp"
@@ -43,8 +45,15 @@ std::string utc_now() {
 nlohmann::json packing_key(const ShearRunSpec& s) {
   const nlohmann::json all = run_parameters(s);
   nlohmann::json key;
-  for (const char* k : {"N", "K", "seed", "restitution", "friction", "kt_over_kn", "nc", "skin"}) key[k] = all.at(k);
+  for (const char* k : {"N", "K", "seed", "polydispersity", "restitution", "friction", "kt_over_kn", "nc", "skin"})
+    key[k] = all.at(k);
   return key;
+}
+
+// where a blown-up run leaves its state: the given path, else beside its checkpoint
+std::string failure_state_path(const ShearRunSpec& s) {
+  if (!s.failure_state.empty()) return s.failure_state;
+  return s.checkpoint.empty() ? std::string() : s.checkpoint + ".failed.json";
 }
 
 }  // namespace
@@ -53,14 +62,35 @@ void ShearRunSpec::validate() const {
   require_range("I", inertial_number, 0.0, 10.0, true);
   require_range("K", softness, 0.0, 0.1, true);
   if (n < 2 || n > 10000000) throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(n) + ")");
+  require_range("polydispersity", polydispersity, 0.0, 0.9, false, "(size ratio up to 19)");
+  require_range("skin", skin, 0.0, 2.0, true, "[d]");
+  if (n < smallest_grain_count(*this)) {
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "must be at least %zu grains for polydispersity %g and skin %g (got %zu): the periodic cell "
+                  "must stay wider than twice the pair reach 2 r_max + skin up to a solid fraction of %g",
+                  smallest_grain_count(*this), polydispersity, skin, n, kDensestFraction);
+    throw InputError("--N", msg);
+  }
   require_range("strain", strain, 0.0, 1e7, true, "strain units");
   if (threads < 1 || threads > 1024)
     throw InputError("--threads", "must be in [1, 1024] (got " + std::to_string(threads) + ")");
-  require_range("nc", steps_per_collision, 5.0, 1e5, false, "steps per collision");
-  require_range("skin", skin, 0.0, 2.0, true, "[d]");
+  if (!(steps_per_collision >= kMinStepsPerCollision && steps_per_collision <= 1e5)) {
+    // velocity Verlet on a linear spring is stable for omega dt < 2, i.e. n_c > pi/2 for one
+    // pair; a sheared packing is measured to blow up at n_c = 1.5 and to hold at 1.75
+    // (HealthCheck test): 5 keeps a margin of 2.5 (docs/robustness.md)
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "must be in [%g, 1e5] (got %g): dt = t_c/nc must not exceed t_c/%g = %.3g t_i at K = %g, the "
+                  "stability limit with a margin of 2.5 (docs/robustness.md)",
+                  kMinStepsPerCollision, steps_per_collision, kMinStepsPerCollision,
+                  smallest_pair_collision_time(*this) / kMinStepsPerCollision, softness);
+    throw InputError("--nc", msg);
+  }
   require_range("e", restitution, kMinRestitution, 1.0, false);
   require_range("mu", friction, 0.0, 10.0, false);
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
+  require_range("max-overlap", max_overlap, 0.0, 1.0, true, "of the smaller diameter");
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
   require_range("samples-per-strain", samples_per_strain, 0.0, 1e4, true);
   require_range("checkpoint-interval", checkpoint_interval_s, 0.0, 1e7, false, "s");
@@ -71,6 +101,22 @@ void ShearRunSpec::validate() const {
     require_range("max-strain", max_strain, min_strain, 1e7, false, "strain units (>= --min-strain)");
   }
   if (profile_bins < 2 || profile_bins > 1000) throw InputError("--profile-bins", "must be in [2, 1000]");
+}
+
+std::size_t smallest_grain_count(const ShearRunSpec& s) {
+  // the Verlet list needs the cell wider than twice the pair reach (one image of a pair in range); its
+  // side at solid fraction phi is sqrt(N <A> / phi), <A> = pi/4 (1 + w^2/3) for uniform diameters
+  const double w = s.polydispersity;
+  const double reach = (1.0 + w) + s.skin;
+  const double mean_area = std::numbers::pi / 4.0 * (1.0 + w * w / 3.0);
+  return static_cast<std::size_t>(std::floor(4.0 * reach * reach * kDensestFraction / mean_area)) + 1;
+}
+
+double smallest_pair_collision_time(const ShearRunSpec& s) {
+  const double d_min = 1.0 - s.polydispersity;
+  const double m_eff = 0.5 * std::numbers::pi * d_min * d_min / 4.0;  // two disks of rho = 1
+  // k_n = P d / K = 1 / K, so w0 = sqrt(k_n / m_eff) (contact_law.hpp)
+  return clipped_duration_times_w0(damping_ratio_for_restitution(s.restitution)) * std::sqrt(m_eff * s.softness);
 }
 
 nlohmann::json run_parameters(const ShearRunSpec& s) {
@@ -85,10 +131,34 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
           {"restitution", s.restitution},
           {"friction", s.friction},
           {"kt_over_kn", s.kt_over_kn},
+          {"polydispersity", s.polydispersity},
           {"pressure_response_strain", s.response_strain},
           {"target_error", s.target_error},
           {"min_strain", s.min_strain},
           {"max_strain", s.max_strain}};
+}
+
+static HealthLimits health_limits(const ShearRunSpec& s) {
+  HealthLimits h;
+  h.max_overlap = s.max_overlap;
+  return h;
+}
+
+// A blown-up run: its state is saved for inspection and the diagnostic thrown; no result is written.
+[[noreturn]] static void stop_blown_up(const Simulation& sim, const ShearRunSpec& spec, const std::string& why) {
+  const std::string path = failure_state_path(spec);
+  std::string saved = "; no state saved (give a checkpoint or failure-state path)";
+  if (!path.empty()) {
+    nlohmann::json j = state_to_json(sim, run_parameters(spec));  // non-finite numbers are written as null
+    j["failure"] = {{"diagnosis", why}, {"step", sim.steps()}, {"time", sim.time()}, {"strain", sim.strain()}};
+    try {
+      write_file_atomically(path, j.dump(), "failure state");
+      saved = "; state saved to " + path;
+    } catch (const std::exception& e) {
+      saved = std::string("; the state could not be saved: ") + e.what();
+    }
+  }
+  throw SimulationError("the run blew up: " + why + saved + "; no result written (docs/robustness.md)");
 }
 
 static SimParams sim_params(const ShearRunSpec& spec) {
@@ -120,6 +190,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                                             ", this run needs " + packing_key(spec).dump());
     sim = std::make_unique<Simulation>(params, std::move(saved.grains), saved.box);
     restore_history(*sim, saved);
+    if (const HealthCheck h = check_health(*sim, health_limits(spec)); !h.problem.empty())
+      throw InputError("--prepared-in", spec.prepared_in + ": " + h.problem);
     prep_json = {{"source", spec.prepared_in}};
     say("loaded packing " + spec.prepared_in);
   } else {
@@ -127,10 +199,30 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     PackingSpec ps;
     ps.n = spec.n;
     ps.seed = spec.seed;
+    ps.d_min = 1.0 - spec.polydispersity;
+    ps.d_max = 1.0 + spec.polydispersity;
     RandomGas gas = random_gas(ps, params.density);
-    sim = std::make_unique<Simulation>(params, std::move(gas.grains), gas.box);
+    // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
+    // elastic packing takes ~1/(1-e) times longer to come to rest (an elastic frictionless one
+    // took 706 t_i instead of ~30), and the sheared state forgets its packing (docs/model.md)
+    SimParams prep_params = params;
+    prep_params.contact.restitution = std::min(spec.restitution, kPreparationRestitution);
+    sim = std::make_unique<Simulation>(prep_params, std::move(gas.grains), gas.box);
     say("compressing " + std::to_string(spec.n) + " disks to P");
-    const CompressionReport rep = compress_to_pressure(*sim);
+    CompressionReport rep;
+    try {
+      rep = compress_to_pressure(*sim, 2000.0, health_limits(spec));
+    } catch (const SimulationError& e) {
+      stop_blown_up(*sim, spec, std::string("during compression: ") + e.what());
+    }
+    if (prep_params.contact.restitution != params.contact.restitution) {  // hand the packing to the run's law
+      SavedState packed = state_from_json(state_to_json(*sim, {}), "the compressed packing");
+      const double t = sim->time(), strain = sim->strain();
+      const std::int64_t steps = sim->steps();
+      sim = std::make_unique<Simulation>(params, std::move(packed.grains), packed.box);
+      restore_history(*sim, packed);
+      sim->set_time(t, steps, strain);
+    }
     prep_json = {{"source", "random sequential addition + isotropic compression"},
                  {"time", rep.time},
                  {"steps", rep.steps},
@@ -138,7 +230,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                  {"sigma_xx_over_P", rep.sigma_xx_over_P},
                  {"sigma_yy_over_P", rep.sigma_yy_over_P},
                  {"kinetic_energy_per_grain", rep.kinetic_energy_per_grain},
-                 {"converged", rep.converged}};
+                 {"converged", rep.converged},
+                 {"restitution", prep_params.contact.restitution}};
     if (!spec.prepared_out.empty()) {
       write_file_atomically(spec.prepared_out, state_to_json(*sim, packing_key(spec)).dump(), "--prepared-out");
       say("saved packing " + spec.prepared_out);
@@ -163,6 +256,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   std::unique_ptr<FlowMeasurement> meas_ptr;
   std::int64_t k0 = 0, steps0 = 0;
   double wall_before = 0.0;
+  nlohmann::json health_before;  // the worst health readings before a checkpoint
   // a checkpoint of this very run (same version and parameters) is resumed; anything else is refused
   const nlohmann::json key = {
       {"format", kCheckpointFormat}, {"version", kVersion}, {"parameters", run_parameters(spec)}};
@@ -188,6 +282,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
     k0 = cp.at("k").get<std::int64_t>();
     steps0 = cp.at("steps0").get<std::int64_t>();
     wall_before = cp.at("wall").get<double>();
+    health_before = cp.at("health");
     say("resumed from " + spec.checkpoint + " at step " + std::to_string(k0));
   } else {
     sim = prepare_shear(spec, prep_json, progress);
@@ -212,46 +307,68 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   std::string stop_reason = adaptive ? "max_strain reached" : "strain reached";
   double reached_error = NAN;
   const std::int64_t check_every = std::max<std::int64_t>(1, steps_for(1.0));  // check once per strain unit
-  for (std::int64_t k = k0 + 1; k <= steps_for(max_strain); ++k) {
-    sim->step();
-    meas.after_step(*sim);
-    if (spec.progress && k % 1024 == 0)
-      spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
-    if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
-      reached_error = meas.worst_relative_error(meas.steady_start());
-      if (reached_error < spec.target_error) {
-        stop_reason = "target_error reached";
-        break;
+  // blow-up checks every 500 steps (an unstable mode grows over tens of steps, a pass over the
+  // list costs about one force evaluation, so this is 0.2%); NaNs are caught in every step
+  constexpr std::int64_t kHealthEvery = 500;
+  const HealthLimits limits = health_limits(spec);
+  HealthCheck worst;
+  if (!health_before.is_null()) {
+    worst.overlap = {health_before[0].get<double>(), health_before[1].get<std::uint32_t>(),
+                     health_before[2].get<std::uint32_t>()};
+    worst.kinetic_stress = health_before[3].get<double>();
+  }
+  try {
+    for (std::int64_t k = k0 + 1; k <= steps_for(max_strain); ++k) {
+      sim->step();
+      meas.after_step(*sim);
+      if (k % kHealthEvery == 0) {
+        const HealthCheck h = check_health(*sim, limits);
+        if (!h.problem.empty()) throw SimulationError(h.problem);
+        if (h.overlap.fraction > worst.overlap.fraction) worst.overlap = h.overlap;
+        worst.kinetic_stress = std::max(worst.kinetic_stress, h.kinetic_stress);
       }
+      if (spec.progress && k % 1024 == 0)
+        spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
+      if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
+        reached_error = meas.worst_relative_error(meas.steady_start());
+        if (reached_error < spec.target_error) {
+          stop_reason = "target_error reached";
+          break;
+        }
+      }
+      // the full state, between two steps, every checkpoint_interval_s of wall time (and at the
+      // wall limit, which then stops the run)
+      const bool signalled = k % 64 == 0 && stop_requested().load();
+      const bool out_of_time =
+          signalled ||
+          (spec.wall_limit_s > 0.0 && k % 64 == 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count() >= spec.wall_limit_s);
+      if (!spec.checkpoint.empty() && k % 64 == 0 &&
+          (out_of_time || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+                              spec.checkpoint_interval_s)) {
+        const double wall_now =
+            wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
+        const nlohmann::json cp = {
+            {"key", key},
+            {"k", k},
+            {"steps0", steps0},
+            {"wall", wall_now},
+            {"preparation", prep_json},
+            {"grains", state_to_json(*sim, {})},
+            {"simulation", sim->exact_state()},
+            {"measurement", meas.state()},
+            {"health", {worst.overlap.fraction, worst.overlap.id_i, worst.overlap.id_j, worst.kinetic_stress}}};
+        const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
+        write_file_atomically(spec.checkpoint, std::string(bytes.begin(), bytes.end()), "checkpoint");
+        last_checkpoint = std::chrono::steady_clock::now();
+      }
+      if (out_of_time)
+        throw RunInterrupted(
+            "wall limit reached at step " + std::to_string(k) +
+            (spec.checkpoint.empty() ? " (no checkpoint: the work is lost)" : "; checkpoint " + spec.checkpoint));
     }
-    // the full state, between two steps, every checkpoint_interval_s of wall time (and at the
-    // wall limit, which then stops the run)
-    const bool signalled = k % 64 == 0 && stop_requested().load();
-    const bool out_of_time =
-        signalled ||
-        (spec.wall_limit_s > 0.0 && k % 64 == 0 &&
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count() >= spec.wall_limit_s);
-    if (!spec.checkpoint.empty() && k % 64 == 0 &&
-        (out_of_time || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
-                            spec.checkpoint_interval_s)) {
-      const double wall_now =
-          wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
-      const nlohmann::json cp = {{"key", key},
-                                 {"k", k},
-                                 {"steps0", steps0},
-                                 {"wall", wall_now},
-                                 {"preparation", prep_json},
-                                 {"grains", state_to_json(*sim, {})},
-                                 {"simulation", sim->exact_state()},
-                                 {"measurement", meas.state()}};
-      const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
-      write_file_atomically(spec.checkpoint, std::string(bytes.begin(), bytes.end()), "checkpoint");
-      last_checkpoint = std::chrono::steady_clock::now();
-    }
-    if (out_of_time)
-      throw RunInterrupted(
-          "wall limit reached at step " + std::to_string(k) +
-          (spec.checkpoint.empty() ? " (no checkpoint: the work is lost)" : "; checkpoint " + spec.checkpoint));
+  } catch (const SimulationError& e) {
+    stop_blown_up(*sim, spec, e.what());
   }
   const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
@@ -273,6 +390,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"restitution", spec.restitution},
                        {"friction", spec.friction},
                        {"kt_over_kn", spec.kt_over_kn},
+                       {"polydispersity", spec.polydispersity},
                        {"pressure_response_strain", spec.response_strain},
                        {"samples_per_strain", spec.samples_per_strain},
                        {"P", P},
@@ -290,12 +408,18 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   out["wall_s"] = wall;
   out["particle_steps_per_s"] = static_cast<double>(spec.n) * static_cast<double>(shear_steps) / wall;
   out["list_builds"] = sim->list_builds();
+  out["health"] = {
+      {"max_overlap_fraction", worst.overlap.fraction},
+      {"max_kinetic_stress_over_P", worst.kinetic_stress},
+      {"checked_every_steps", kHealthEvery},
+      {"limits", {{"max_overlap", limits.max_overlap}, {"max_kinetic_stress", limits.max_kinetic_stress}}}};
   const auto& strain_series = meas.strain_series();
   out["steady_state"] = {
       {"start_strain", cut < strain_series.size() ? strain_series[cut] : strain_series.back()},
       {"start_sample", cut},
       {"samples", strain_series.size() - cut},
-      {"criterion", "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"}};
+      {"criterion", "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"},
+      {"drift", meas.drift(cut)}};
   out["run_length"] = {
       {"sheared_strain", gd * dt * static_cast<double>(shear_steps)},
       {"target_error", adaptive ? nlohmann::json(spec.target_error) : nlohmann::json(nullptr)},

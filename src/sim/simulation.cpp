@@ -13,8 +13,10 @@
 namespace grainflow {
 
 double stable_time_step(const Particles& p, const ContactLaw& law, double steps_per_collision) {
-  if (!(steps_per_collision >= 5.0 && steps_per_collision <= 1e5))
-    throw InputError("nc", "steps per collision must be in [5, 1e5] (got " + std::to_string(steps_per_collision) + ")");
+  // user input is held to [kMinStepsPerCollision, 1e5] by ShearRunSpec::validate; here any
+  // positive n_c is taken, so that tests can drive the integrator past its stability limit
+  if (!(steps_per_collision > 0.0 && steps_per_collision <= 1e5))
+    throw InputError("nc", "steps per collision must be in (0, 1e5] (got " + std::to_string(steps_per_collision) + ")");
   // the two lightest grains make the fastest collision
   double m1 = INFINITY, m2 = INFINITY;
   for (double im : p.inv_mass) {
@@ -38,6 +40,10 @@ Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
     throw InputError("skin", "must be in (0, 2] [d] (got " + std::to_string(params_.skin) + ")");
   if (!(params_.pressure.response_time > 0.0))
     throw InputError("pressure-response", "must be > 0 (got " + std::to_string(params_.pressure.response_time) + ")");
+  // a thread per kMinGrainsPerThread grains at most: below that the parallel regions cost more
+  // than they share (results do not depend on the thread count, docs/model.md §13)
+  const auto most = static_cast<int>(std::max<std::size_t>(1, p_.size() / kMinGrainsPerThread));
+  params_.threads = std::clamp(params_.threads, 1, most);
   dt_ = stable_time_step(p_, law_, params_.steps_per_collision);
   double r_max = 0.0;
   for (double r : p_.radius) r_max = std::max(r_max, r);

@@ -119,6 +119,11 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       rep.interrupted += queue.size() - next;
       next = queue.size();
     }
+    if (!rep.db_error.empty() && next < queue.size()) {  // results can no longer be saved: stop
+      finished += queue.size() - next;
+      rep.not_started += queue.size() - next;
+      next = queue.size();
+    }
     while (free_threads > 0 && next < queue.size()) {
       const std::size_t waiting = queue.size() - next;
       const int share = std::max(1, static_cast<int>(static_cast<std::size_t>(free_threads) / waiting));
@@ -144,6 +149,10 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         rep.busy_thread_s += wall * share;
         const bool ok = rec["status"] == "completed" && db_error.empty();
         (interrupted ? rep.interrupted : ok ? rep.completed : rep.failed) += 1;
+        if (!db_error.empty()) {  // e.g. a full disk: the database was left as it was
+          rep.unsaved += 1;
+          if (rep.db_error.empty()) rep.db_error = db_error;
+        }
         char buf[96];
         std::snprintf(buf, sizeof buf, "[%zu/%zu] ", finished, queue.size());
         say(buf + describe(*job) + (ok ? ": completed" : ": FAILED: " + rec.value("error", db_error)) + " in " +

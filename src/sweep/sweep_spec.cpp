@@ -14,10 +14,22 @@ namespace grainflow {
 namespace {
 
 const std::set<std::string> kTopKeys = {"name", "comment", "grid", "points", "run"};
-const std::set<std::string> kRunKeys = {
-    "N",           "strain",   "seeds",      "samples_per_strain",       "nc",           "skin",
-    "restitution", "friction", "kt_over_kn", "pressure_response_strain", "target_error", "min_strain",
-    "max_strain",  "comment"};
+const std::set<std::string> kRunKeys = {"N",
+                                        "strain",
+                                        "seeds",
+                                        "samples_per_strain",
+                                        "nc",
+                                        "skin",
+                                        "restitution",
+                                        "friction",
+                                        "kt_over_kn",
+                                        "pressure_response_strain",
+                                        "target_error",
+                                        "min_strain",
+                                        "max_strain",
+                                        "polydispersity",
+                                        "max_overlap",
+                                        "comment"};
 
 void refuse_unknown(const nlohmann::json& obj, const std::set<std::string>& allowed, const std::string& where,
                     const std::string& source) {
@@ -46,9 +58,7 @@ std::vector<double> numbers(const nlohmann::json& j, const std::string& field, c
 nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s); }
 
 double predicted_particle_steps(const ShearRunSpec& s) {
-  const double m_eff = std::numbers::pi * 0.4 * 0.4 / 2.0;  // two d = 0.8 disks
-  const double zeta = damping_ratio_for_restitution(s.restitution);
-  const double dt = clipped_duration_times_w0(zeta) * std::sqrt(m_eff * s.softness) / s.steps_per_collision;
+  const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
   const double strain = s.target_error > 0.0 ? s.max_strain : s.strain;
   const double steps = 30.0 / dt + strain / (s.inertial_number * dt);
   return static_cast<double>(s.n) * steps;
@@ -85,6 +95,8 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   get("restitution", base.restitution);
   get("friction", base.friction);
   get("kt_over_kn", base.kt_over_kn);
+  get("polydispersity", base.polydispersity);
+  get("max_overlap", base.max_overlap);
   get("pressure_response_strain", base.response_strain);
   get("target_error", base.target_error);
   get("min_strain", base.min_strain);

@@ -130,3 +130,20 @@ TEST(PaperLaws, OneSoftnessOnlyCannotFixTheKExponent) {
   const std::string table = fit_table(fit);
   EXPECT_NE(table.find("not fitted"), std::string::npos);
 }
+
+TEST(PaperLaws, ARunWithoutASteadyStateIsLeftOutWithItsReason) {
+  nlohmann::json db = synthetic_database(0.02, 7);
+  const nlohmann::json before = fit_paper_laws(db, 0);
+  // a wildly wrong record, flagged as drifting: it must not move the fit
+  nlohmann::json bad = db["records"]["0"];
+  bad["parameters"]["seed"] = 2;
+  bad["result"]["observables"]["F"]["value"] = 1e3;
+  bad["result"]["steady_state"] = {{"drift", {{"stationary", false}}}};
+  db["records"]["drifting"] = bad;
+  const nlohmann::json after = fit_paper_laws(db, 0);
+  EXPECT_EQ(after["alpha"]["value"], before["alpha"]["value"]);
+  ASSERT_EQ(after["records_left_out"].size(), 2u);
+  bool named = false;
+  for (const auto& r : after["records_left_out"]) named = named || r["reason"] == "no steady state (drift)";
+  EXPECT_TRUE(named) << after["records_left_out"].dump();
+}

@@ -26,7 +26,7 @@ double total_energy(const Simulation& sim) {
 
 TEST(ElasticGas, ConservesEnergyAndMomentum) {
   PackingSpec ps;
-  ps.n = 400;
+  ps.n = 800;  // two threads at kMinGrainsPerThread = 400
   ps.initial_fraction = 0.45;
   ps.seed = 3;
   RandomGas gas = random_gas(ps, 1.0);

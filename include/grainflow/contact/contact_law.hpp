@@ -38,5 +38,7 @@ double clipped_duration_times_w0(double zeta);
 // inverse of clipped_restitution on [kMinRestitution, 1]
 double damping_ratio_for_restitution(double e);
 inline constexpr double kMinRestitution = 0.14;  // e at zeta -> 1 is exp(-2) = 0.135
+// fewest time steps per binary collision a run accepts (the stability margin: docs/robustness.md)
+inline constexpr double kMinStepsPerCollision = 5.0;
 
 }  // namespace grainflow

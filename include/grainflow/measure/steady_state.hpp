@@ -9,4 +9,17 @@ namespace grainflow {
 
 std::size_t mser_truncation(const std::vector<double>& series);
 
+// Is the retained window [start, end) stationary? The means of its two halves compared with
+// their block-averaged errors, z = |m2 - m1| / sqrt(se1^2 + se2^2). MSER always returns a
+// window; a flow with no steady state (no dissipation, say) shows here as z far above 1.
+struct HalfComparison {
+  double first = 0.0, second = 0.0;  // means of the two halves
+  double z = 0.0;                    // their difference in combined standard errors
+};
+HalfComparison compare_halves(const std::vector<double>& series, std::size_t start);
+
+// The z above which the halves count as drifting: the 72 series of the quick grid's steady
+// runs give z <= 2.9, a sheared elastic frictionless gas z = 9 (docs/robustness.md).
+inline constexpr double kDriftZ = 4.0;
+
 }  // namespace grainflow

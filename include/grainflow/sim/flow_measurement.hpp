@@ -51,6 +51,9 @@ class FlowMeasurement {
   const std::vector<double>& strain_series() const { return strain_; }
   // index of the first steady-state sample (MSER on sigma_yy, phi, F and delta v)
   std::size_t steady_start() const;
+  // the halves of the window from `first` compared, for sigma_yy, phi, F and delta v; and
+  // whether every one is stationary (z below kDriftZ)
+  nlohmann::json drift(std::size_t first) const;
   // observables, PDFs, psi(t) and profile from samples [first, end)
   nlohmann::json results(std::size_t first) const;
   // relative standard errors of F, dv_over_gd, A and Psi_gd from samples [first, end)

@@ -3,6 +3,7 @@
 // compressed isotropically to the target pressure with the same contact law, at rest.
 #include <cstdint>
 
+#include "grainflow/sim/health_check.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 namespace grainflow {
@@ -21,6 +22,9 @@ struct RandomGas {
 
 RandomGas random_gas(const PackingSpec& spec, double density);
 
+// the least dissipative restitution a packing is compressed with
+inline constexpr double kPreparationRestitution = 0.5;
+
 struct CompressionReport {
   double time = 0.0;  // [t_i]
   std::int64_t steps = 0;
@@ -32,8 +36,9 @@ struct CompressionReport {
 
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
 // window of 2 t_i, are within 1% of P and the grains are nearly at rest (kinetic energy per
-// grain < 1e-5 P d^2), or max_time passes.
-CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0);
+// grain < 1e-5 P d^2), or max_time passes. The state's health is checked every window: a
+// blow-up throws SimulationError with the diagnostic.
+CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {});
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
 // rotation -gd/2 are added to the grains, the height control takes over.

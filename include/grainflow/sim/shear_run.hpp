@@ -25,6 +25,7 @@ struct ShearRunSpec {
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;
+  double polydispersity = 0.2;       // diameters uniform in d (1 - w, 1 + w): the paper's d +- 20%
   double response_strain = 1.0;      // pressure-control response time, in strain units
   double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units
   double target_error = 0.0;         // > 0: stop once F, dv, A and Psi have this relative error
@@ -37,6 +38,8 @@ struct ShearRunSpec {
   std::string checkpoint;                   // resume from / save the run's full state here
   double checkpoint_interval_s = 300.0;     // wall seconds between checkpoints
   double wall_limit_s = 0.0;                // > 0: checkpoint and stop (RunInterrupted) after this
+  double max_overlap = 0.25;                // blow-up limit: overlap / smaller diameter (health_check.hpp)
+  std::string failure_state;                // where a blown-up run saves its state (default: checkpoint + .failed.json)
   std::atomic<double>* progress = nullptr;  // if set: the fraction of the shear steps done
 
   // Throws InputError naming the flag and its allowed range.
@@ -54,6 +57,15 @@ class RunInterrupted : public std::runtime_error {
 // Every parameter that changes a run's result, canonically ordered (a database key; what a
 // checkpoint must match to be resumed).
 nlohmann::json run_parameters(const ShearRunSpec& s);
+
+// The fewest grains whose cell stays wider than twice the pair reach up to kDensestFraction,
+// as the minimum-image Verlet list needs.
+inline constexpr double kDensestFraction = 0.92;
+std::size_t smallest_grain_count(const ShearRunSpec& s);
+
+// Duration of a binary collision of the two smallest grains the run can hold (d = 1 - w), the
+// time the step is a fraction of: dt = t_c / n_c [t_i].
+double smallest_pair_collision_time(const ShearRunSpec& s);
 
 // The packing at P (made, or loaded from spec.prepared_in), sheared from the affine profile,
 // ready to step; `preparation` receives how it was made.

@@ -22,6 +22,9 @@ namespace grainflow {
 // (isotropic compression during preparation).
 enum class CellControl { Fixed, NormalStressY, IsotropicXY };
 
+// Fewest grains per OpenMP thread: smaller runs use fewer threads than asked (bench: issue 6).
+inline constexpr std::size_t kMinGrainsPerThread = 400;
+
 struct SimParams {
   ContactSpec contact;
   double density = 1.0;               // rho, areal [mass/d^2]

@@ -22,6 +22,9 @@ struct SweepOptions {
 struct SweepReport {
   std::size_t jobs = 0, skipped = 0, completed = 0, failed = 0;
   std::size_t interrupted = 0;  // stopped by SIGINT/SIGTERM (checkpointed) or never started
+  std::size_t unsaved = 0;      // finished, but the database write failed (counted in failed)
+  std::size_t not_started = 0;  // left in the queue after a database write failed
+  std::string db_error;         // the first database write failure
   double makespan_s = 0.0;
   double busy_thread_s = 0.0;  // sum over jobs of wall time x threads
   double efficiency = 0.0;     // busy_thread_s / (makespan x threads)
