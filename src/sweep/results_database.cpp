@@ -67,8 +67,14 @@ nlohmann::json read_unlocked(const std::string& path) {
 
 }  // namespace
 
+nlohmann::json read_database(const std::string& path) { return read_unlocked(path); }
+
 bool is_completed(const nlohmann::json& record) {
   return record.is_object() && record.value("status", "") == "completed";
+}
+
+bool holds_completed(const nlohmann::json& records, const std::string& key) {
+  return records.contains(key) && is_completed(records[key]);
 }
 
 ResultsDatabase::ResultsDatabase(std::string path) : path_(std::move(path)) {

@@ -73,12 +73,15 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   };
   ResultsDatabase db(opt.db_path);
   std::filesystem::create_directories(opt.db_path + ".checkpoints");
-  const nlohmann::json existing = db.read()["records"];
+  // what is done already: in this database, or in the read-only ones (a shard skips what the
+  // merged database holds)
+  std::vector<nlohmann::json> done = {db.read()["records"]};
+  for (const std::string& p : opt.done_db_paths) done.push_back(read_database(p)["records"]);
   SweepReport rep;
   rep.jobs = sweep.jobs.size();
   std::vector<const SweepJob*> queue;
   for (const SweepJob& j : sweep.jobs) {
-    if (existing.contains(j.key) && is_completed(existing[j.key])) {
+    if (std::any_of(done.begin(), done.end(), [&](const nlohmann::json& r) { return holds_completed(r, j.key); })) {
       ++rep.skipped;
       continue;
     }
@@ -125,9 +128,11 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       const SweepJob* job = queue[next++];
       free_threads -= share;
       running.push_back(job);
-      workers.emplace_back([&, job, share] {
+      const std::string checkpoint = checkpoint_path(db.path(), job->key);
+      if (std::filesystem::exists(checkpoint)) say("resuming " + describe(*job) + " from its checkpoint");
+      workers.emplace_back([&, job, share, checkpoint] {
         double wall = 0.0;
-        const nlohmann::json rec = run_job(*job, share, checkpoint_path(db.path(), job->key), opt.checkpoint_interval_s,
+        const nlohmann::json rec = run_job(*job, share, checkpoint, opt.checkpoint_interval_s,
                                            &progress[static_cast<std::size_t>(job - queue_base)], wall);
         std::string db_error;
         const bool interrupted = rec["status"] == "interrupted";
@@ -146,8 +151,11 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         (interrupted ? rep.interrupted : ok ? rep.completed : rep.failed) += 1;
         char buf[96];
         std::snprintf(buf, sizeof buf, "[%zu/%zu] ", finished, queue.size());
-        say(buf + describe(*job) + (ok ? ": completed" : ": FAILED: " + rec.value("error", db_error)) + " in " +
-            std::to_string(wall) + " s on " + std::to_string(share) + " thread(s)");
+        const std::string outcome = ok            ? ": completed"
+                                    : interrupted ? ": stopped: " + rec.value("error", "")
+                                                  : ": FAILED: " + rec.value("error", db_error);
+        say(buf + describe(*job) + outcome + " in " + std::to_string(wall) + " s on " + std::to_string(share) +
+            " thread(s)");
         done_cv.notify_all();
       });
     }

@@ -67,6 +67,30 @@ TEST(ResultsDatabase, MergeKeepsCompletedRecordsAndDuplicatesNothing) {
   EXPECT_EQ(m["records"]["x"]["v"], 1);
 }
 
+TEST(ResultsDatabase, MergeReplacesFailedByCompletedNeverTheReverse) {
+  const std::string a = temp_db("merge_fc_a.json"), b = temp_db("merge_fc_b.json"), c = temp_db("merge_fc_c.json");
+  ResultsDatabase dest(a), done(b), failed(c);
+  dest.put("x", {{"status", "failed"}, {"error", "blew up"}});
+  done.put("x", {{"status", "completed"}, {"v", 1}});
+  failed.put("x", {{"status", "failed"}, {"error", "again"}});
+  failed.put("z", {{"status", "failed"}, {"error", "z failed"}});
+  EXPECT_EQ(dest.merge_from(done.read()), 1u);
+  EXPECT_EQ(dest.merge_from(failed.read()), 1u);  // only z: a failure is recorded, x stays completed
+  const nlohmann::json m = dest.read();
+  EXPECT_EQ(m["records"]["x"]["status"], "completed");
+  EXPECT_EQ(m["records"]["z"]["status"], "failed");
+}
+
+TEST(ResultsDatabase, ReadingNeedsNoWriteAccessAndAMissingFileIsEmpty) {
+  const nlohmann::json none = read_database(testing::TempDir() + "/no-such-db.json");
+  EXPECT_EQ(none["schema"], kDatabaseSchema);
+  EXPECT_TRUE(none["records"].empty());
+  const std::string path = temp_db("readonly.json");
+  ResultsDatabase(path).put("k", {{"status", "completed"}});
+  EXPECT_TRUE(holds_completed(read_database(path)["records"], "k"));
+  EXPECT_FALSE(holds_completed(read_database(path)["records"], "other"));
+}
+
 TEST(ResultsDatabase, UnwritablePathIsRefusedUpFront) {
   EXPECT_THROW(ResultsDatabase("/proc/no-such-dir/db.json"), InputError);
 }

@@ -44,3 +44,26 @@ TEST(Scheduler, RunsEveryJobRecordsFailuresAndSkipsCompletedOnReRun) {
   EXPECT_EQ(second.failed, 1u);
   EXPECT_EQ(ResultsDatabase(path).read()["records"].size(), 3u);
 }
+
+TEST(Scheduler, SkipsJobsCompletedInTheReadOnlyDatabases) {
+  const std::string own = testing::TempDir() + "/sched_own.json", merged = testing::TempDir() + "/sched_merged.json";
+  std::remove(own.c_str());
+  std::remove(merged.c_str());
+  const SweepSpec sweep = parse_sweep(nlohmann::json::parse(R"({"name": "s", "grid": {"I": [0.2, 0.4], "K": [1e-3]},
+      "run": {"N": 150, "strain": 0.5}})"),
+                                      "t");
+  // the first job is done in the merged database, the second failed there
+  ResultsDatabase(merged).put(sweep.jobs[0].key, {{"status", "completed"}});
+  ResultsDatabase(merged).put(sweep.jobs[1].key, {{"status", "failed"}, {"error", "x"}});
+  SweepOptions opt;
+  opt.threads = 1;
+  opt.db_path = own;
+  opt.done_db_paths = {merged};
+  const SweepReport rep = run_sweep(sweep, opt);
+  EXPECT_EQ(rep.skipped, 1u);
+  EXPECT_EQ(rep.completed, 1u);
+  const nlohmann::json db = ResultsDatabase(own).read();
+  EXPECT_EQ(db["records"].size(), 1u);
+  EXPECT_TRUE(holds_completed(db["records"], sweep.jobs[1].key));
+  EXPECT_EQ(ResultsDatabase(merged).read()["records"][sweep.jobs[1].key]["status"], "failed") << "left untouched";
+}

@@ -29,7 +29,13 @@ class ResultsDatabase {
   std::string path_;
 };
 
+// a database read without taking its lock or needing write access (writers replace the file
+// atomically, so a reader sees one whole version); an empty one if the file does not exist
+nlohmann::json read_database(const std::string& path);
+
 // a record counts as done when its status is "completed"
 bool is_completed(const nlohmann::json& record);
+// whether a database's "records" hold a completed record under `key`
+bool holds_completed(const nlohmann::json& records, const std::string& key);
 
 }  // namespace grainflow

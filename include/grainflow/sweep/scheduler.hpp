@@ -6,16 +6,18 @@
 // a re-run, failed ones are run again. No physics here.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "grainflow/sweep/sweep_spec.hpp"
 
 namespace grainflow {
 
 struct SweepOptions {
-  int threads = 1;                       // the budget
-  std::string db_path;                   // results/<name>.json by default
-  bool dry_run = false;                  // list the jobs and their predicted cost, run nothing
-  double checkpoint_interval_s = 300.0;  // each job checkpoints into <db>.checkpoints/
+  int threads = 1;                         // the budget
+  std::string db_path;                     // results/<name>.json by default
+  std::vector<std::string> done_db_paths;  // jobs completed in these are skipped too (read only)
+  bool dry_run = false;                    // list the jobs and their predicted cost, run nothing
+  double checkpoint_interval_s = 300.0;    // each job checkpoints into <db>.checkpoints/
   std::function<void(const std::string&)> progress;
 };
 
