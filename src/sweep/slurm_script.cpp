@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "grainflow/sweep/results_database.hpp"
+#include "grainflow/sweep/shard.hpp"
+
 namespace grainflow {
 
 namespace {
@@ -45,6 +48,25 @@ double task_time_limit_s(const std::vector<double>& job_costs, int threads, cons
   const double t = static_cast<double>(std::max(1, threads));
   const double predicted = (sum / t + (1.0 - 1.0 / t) * largest) / timing.rate;
   return std::max(60.0, 60.0 * std::ceil((timing.margin * predicted + timing.slack_s) / 60.0));
+}
+
+std::vector<SlurmTask> slurm_tasks_left(const SweepSpec& sweep, std::size_t n, const nlohmann::json& merged,
+                                        const std::vector<nlohmann::json>& own, int threads,
+                                        const SlurmTiming& timing) {
+  const auto bundles = partition_jobs(sweep, n);
+  std::vector<SlurmTask> tasks;
+  for (std::size_t k = 1; k <= n; ++k) {
+    std::vector<double> costs;
+    double sum = 0.0;
+    for (std::size_t j : bundles[k - 1]) {
+      const std::string& key = sweep.jobs[j].key;
+      if (holds_completed(merged, key) || (k <= own.size() && holds_completed(own[k - 1], key))) continue;
+      costs.push_back(sweep.jobs[j].predicted_cost);
+      sum += costs.back();
+    }
+    if (!costs.empty()) tasks.push_back({k, costs.size(), sum, task_time_limit_s(costs, threads, timing)});
+  }
+  return tasks;
 }
 
 std::string slurm_time(double seconds) {

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "grainflow/sweep/shard.hpp"
 #include "grainflow/sweep/slurm_script.hpp"
 
 using namespace grainflow;
@@ -97,4 +98,28 @@ TEST(SlurmScript, MergeScriptFoldsEveryShardAndChecksTheSweep) {
   EXPECT_NE(s.find("--slurm-tasks 5"), std::string::npos) << "says how to resubmit";
   EXPECT_LT(s.rfind("#SBATCH"), s.find("\nset -u"));
   EXPECT_TRUE(bash_parses(s, "merge.sbatch"));
+}
+
+TEST(SlurmScript, OnlyShardsWithWorkLeftBecomeTasks) {
+  const SweepSpec sweep = parse_sweep(nlohmann::json::parse(R"({"name": "s", "grid": {"I": [0.1, 0.2, 0.3, 0.4],
+      "K": [1e-3]}, "run": {"N": 100, "strain": 1}})"),
+                                      "t");
+  const auto bundles = partition_jobs(sweep, 3);
+  const SlurmTiming timing;
+  const nlohmann::json done = {{"status", "completed"}}, failed = {{"status", "failed"}};
+  // shard 1's jobs are all in the merged database; shard 2's in its own; shard 3's one failed
+  nlohmann::json merged = nlohmann::json::object();
+  std::vector<nlohmann::json> own(3, nlohmann::json::object());
+  for (std::size_t j : bundles[0]) merged[sweep.jobs[j].key] = done;
+  for (std::size_t j : bundles[1]) own[1][sweep.jobs[j].key] = done;
+  for (std::size_t j : bundles[2]) own[2][sweep.jobs[j].key] = failed;
+  const auto tasks = slurm_tasks_left(sweep, 3, merged, own, 2, timing);
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0].shard, 3u);
+  EXPECT_EQ(tasks[0].jobs, bundles[2].size());
+  std::vector<double> costs;
+  for (std::size_t j : bundles[2]) costs.push_back(sweep.jobs[j].predicted_cost);
+  EXPECT_DOUBLE_EQ(tasks[0].time_limit_s, task_time_limit_s(costs, 2, timing));
+  // nothing done: every shard is a task
+  EXPECT_EQ(slurm_tasks_left(sweep, 3, nlohmann::json::object(), {}, 1, timing).size(), 3u);
 }

@@ -5,8 +5,11 @@
 // depends on the array merges the shard databases into the sweep's database. The time limits
 // come from the cost model. Everything here is text from a plan (pure); the command line
 // writes the scripts and submits them.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "grainflow/sweep/sweep_spec.hpp"
 
 namespace grainflow {
 
@@ -45,6 +48,12 @@ struct SlurmPlan {
 // bound on list scheduling, sum / threads + (1 - 1 / threads) max, at timing.rate per thread,
 // then times the margin plus the slack. Whole minutes, at least one.
 double task_time_limit_s(const std::vector<double>& job_costs, int threads, const SlurmTiming& timing);
+
+// The array tasks of a sweep split into n shards (shard.hpp): one per shard with jobs left,
+// those completed neither in the sweep's database (`merged` records) nor in the shard's own
+// (`own[k - 1]` records), each with its predicted cost and time limit.
+std::vector<SlurmTask> slurm_tasks_left(const SweepSpec& sweep, std::size_t n, const nlohmann::json& merged,
+                                        const std::vector<nlohmann::json>& own, int threads, const SlurmTiming& timing);
 
 // Slurm's D-HH:MM:SS, rounded up to whole minutes
 std::string slurm_time(double seconds);
