@@ -14,3 +14,5 @@ add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/kill_resum
 add_test(NAME cli.sigint_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/sigint_resume.sh $<TARGET_FILE:grainflow>)
 # two processes writing one database at once lose nothing
 add_test(NAME cli.two_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/two_writers.sh $<TARGET_FILE:grainflow>)
+# a sweep split with --shard k/n and merged equals the unsharded one; bad --shard is refused
+add_test(NAME cli.shard_merge COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge.sh $<TARGET_FILE:grainflow>)

@@ -1,9 +1,11 @@
 // grainflow command line: `run` one state point, `bench` the time-step loop.
 #include <omp.h>
+#include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +20,8 @@
 #include "grainflow/sim/state_io.hpp"
 #include "grainflow/sweep/results_database.hpp"
 #include "grainflow/sweep/scheduler.hpp"
+#include "grainflow/sweep/shard.hpp"
+#include "grainflow/sweep/slurm_script.hpp"
 #include "grainflow/sweep/sweep_spec.hpp"
 
 namespace {
@@ -157,19 +161,173 @@ int bench_command(RunFlags& f, const BenchFlags& b) {
   return 0;
 }
 
+struct SlurmFlags {
+  bool on = false;
+  std::size_t tasks = 0;  // 0: one array task per job
+  grainflow::SlurmTiming timing;
+  int requeues = 3;
+  std::string dir;
+  std::vector<std::string> sbatch_args;
+};
+
 struct SweepFlags {
   std::string spec;
   std::string db;
   int threads = std::max(1, omp_get_num_procs());
+  bool threads_given = false;
   bool dry_run = false;
   double checkpoint_interval = 300.0;
+  std::string shard;
+  SlurmFlags slurm;
 };
 
+void merge_into(grainflow::ResultsDatabase& dest, const std::string& src) {
+  const std::size_t taken = dest.merge_from(grainflow::read_database(src));
+  std::fprintf(stderr, "grainflow db: merged %zu records of %s into %s\n", taken, src.c_str(), dest.path().c_str());
+}
+
+// a command's standard output (its standard error goes to ours), and its exit status
+int capture(const std::string& cmd, std::string& out) {
+  out.clear();
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, got);
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// #SBATCH lines are not parsed by a shell: their paths must not need quoting
+void require_plain_path(const std::string& path, const std::string& field) {
+  if (path.find_first_of(" \t\n'\"$`\\") != std::string::npos)
+    throw grainflow::InputError(field, "Slurm directives cannot hold spaces or quotes in paths (got " + path + ")");
+}
+
+// `sweep --slurm`: the shards with work left as a job array, and a merge job after it
+int slurm_command(const SweepFlags& f, const grainflow::SweepSpec& sweep, const std::string& db) {
+  namespace fs = std::filesystem;
+  using grainflow::InputError;
+  const SlurmFlags& s = f.slurm;
+  if (!f.shard.empty()) throw InputError("--shard", "not with --slurm, which gives each array task its shard");
+  const int threads = f.threads_given ? f.threads : 1;
+  if (threads < 1 || threads > 1024) throw InputError("--threads", "must be in [1, 1024]");
+  const std::size_t n = s.tasks == 0 ? sweep.jobs.size() : s.tasks;
+  grainflow::check_shard_count(n, sweep.jobs.size(), "--slurm-tasks");
+  if (!(s.timing.rate > 0.0 && std::isfinite(s.timing.rate)))
+    throw InputError("--slurm-rate", "must be a positive number of particle-steps per second per thread");
+  if (!(s.timing.margin >= 1.0 && s.timing.margin <= 100.0)) throw InputError("--slurm-margin", "must be in [1, 100]");
+  if (s.requeues < 0 || s.requeues > 100) throw InputError("--slurm-requeues", "must be in [0, 100]");
+
+  grainflow::SlurmPlan p;
+  p.sweep_name = sweep.name;
+  p.binary = fs::canonical("/proc/self/exe").string();
+  p.spec_path = fs::canonical(f.spec).string();
+  p.workdir = fs::current_path().string();
+  p.db_path = fs::absolute(db).lexically_normal().string();
+  const std::string stem = p.db_path.ends_with(".json") ? p.db_path.substr(0, p.db_path.size() - 5) : p.db_path;
+  const fs::path dir = fs::absolute(s.dir.empty() ? stem + ".slurm" : s.dir).lexically_normal();
+  p.log_dir = (dir / "logs").string();
+  require_plain_path(p.workdir, "working directory");
+  require_plain_path(p.log_dir, "--slurm-dir");
+  p.shards = n;
+  p.threads = threads;
+  p.checkpoint_interval_s = f.checkpoint_interval;
+  p.max_requeues = s.requeues;
+  p.sbatch_args = s.sbatch_args;
+  // the same command again, with everything that fixes the partition spelled out
+  p.resubmit_command = p.binary + " sweep " + p.spec_path + " --slurm --db " + p.db_path + " --slurm-tasks " +
+                       std::to_string(n) + " --threads " + std::to_string(threads) + " --slurm-dir " + dir.string();
+  for (const std::string& a : s.sbatch_args) p.resubmit_command += " --slurm-arg=" + a;
+
+  // the work left per shard: jobs completed neither in the sweep's database nor in the shard's
+  std::vector<nlohmann::json> own;
+  for (std::size_t k = 1; k <= n; ++k) {
+    p.shard_db_paths.push_back(grainflow::shard_db_path(p.db_path, {k, n}));
+    own.push_back(grainflow::read_database(p.shard_db_paths.back())["records"]);
+  }
+  p.tasks =
+      grainflow::slurm_tasks_left(sweep, n, grainflow::read_database(p.db_path)["records"], own, threads, s.timing);
+  std::size_t left = 0;
+  for (const auto& t : p.tasks) left += t.jobs;
+  auto say = [](const std::string& m) { std::fprintf(stderr, "grainflow sweep --slurm: %s\n", m.c_str()); };
+  say(std::to_string(sweep.jobs.size()) + " jobs in " + std::to_string(n) + " shards; " + std::to_string(left) +
+      " jobs left to run, in " + std::to_string(p.tasks.size()) + " array tasks of " + std::to_string(threads) +
+      " thread(s)");
+  if (p.tasks.empty()) {
+    // nothing to run: fold in what the shards hold (a merge job that never ran), here and now
+    grainflow::ResultsDatabase dest(p.db_path);
+    for (const std::string& path : p.shard_db_paths)
+      if (fs::exists(path)) merge_into(dest, path);
+    say("every job is completed; " + p.db_path + " holds them all");
+    return 0;
+  }
+  if (!f.dry_run) {
+    // a second array for the same shards would run them twice at once
+    std::string queued;
+    const std::string names = "grainflow-" + sweep.name + ",grainflow-" + sweep.name + "-merge";
+    if (capture("squeue --me --noheader --format=%i --name=" + names, queued) == 0 && !queued.empty())
+      throw InputError("--slurm", "jobs of sweep " + sweep.name + " are still queued or running (" +
+                                      queued.substr(0, queued.find('\n')) +
+                                      " ...); wait for them or scancel them, then submit again");
+  }
+  fs::create_directories(p.log_dir);
+  const std::string array_path = (dir / "array.sbatch").string(), merge_path = (dir / "merge.sbatch").string();
+  grainflow::write_file_atomically(array_path, grainflow::array_script(p), "--slurm-dir");
+  grainflow::write_file_atomically(merge_path, grainflow::merge_script(p), "--slurm-dir");
+  for (const auto& t : p.tasks) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  shard %zu: %zu jobs, %.3g particle-steps, time limit %s", t.shard, t.jobs,
+                  t.particle_steps, grainflow::slurm_time(t.time_limit_s).c_str());
+    say(buf);
+  }
+  if (f.dry_run) {
+    say("wrote " + array_path + " and " + merge_path + "; submit them with\n  id=$(sbatch --parsable " + array_path +
+        ")\n  sbatch --dependency=afterany:$id " + merge_path);
+    return 0;
+  }
+  std::string out;
+  if (capture("sbatch --parsable " + grainflow::shell_quote(array_path), out) != 0 || out.empty()) {
+    say("sbatch refused " + array_path + " (its message is above); nothing was submitted");
+    return 1;
+  }
+  const std::string array_id = out.substr(0, out.find_first_of(";\n"));
+  // the array asked for the longest limit; each task gets its own, so the scheduler can backfill
+  double longest = 0.0;
+  for (const auto& t : p.tasks) longest = std::max(longest, t.time_limit_s);
+  for (const auto& t : p.tasks)
+    if (t.time_limit_s < longest && capture("scontrol update JobId=" + array_id + "_" + std::to_string(t.shard) +
+                                                " TimeLimit=" + grainflow::slurm_time(t.time_limit_s),
+                                            out) != 0)
+      say("could not lower the time limit of task " + std::to_string(t.shard) + "; it keeps the longest");
+  if (capture("sbatch --parsable --dependency=afterany:" + array_id + " " + grainflow::shell_quote(merge_path), out) !=
+          0 ||
+      out.empty()) {
+    say("sbatch refused the merge job " + merge_path + "; after the array, merge with\n  sbatch " + merge_path);
+    return 1;
+  }
+  const std::string merge_id = out.substr(0, out.find_first_of(";\n"));
+  std::vector<std::size_t> ids;
+  for (const auto& t : p.tasks) ids.push_back(t.shard);
+  say("submitted array job " + array_id + " (tasks " + grainflow::array_ranges(ids) + ") and merge job " + merge_id +
+      "; logs in " + p.log_dir + ", results in " + p.db_path);
+  std::printf("%s %s\n", array_id.c_str(), merge_id.c_str());
+  return 0;
+}
+
 int sweep_command(const SweepFlags& f) {
-  const grainflow::SweepSpec sweep = grainflow::load_sweep(f.spec);
+  grainflow::SweepSpec sweep = grainflow::load_sweep(f.spec);
+  const std::string db = f.db.empty() ? "results/" + sweep.name + ".json" : f.db;
+  if (f.slurm.on) return slurm_command(f, sweep, db);
   grainflow::SweepOptions opt;
   opt.threads = f.threads;
-  opt.db_path = f.db.empty() ? "results/" + sweep.name + ".json" : f.db;
+  opt.db_path = db;
+  if (!f.shard.empty()) {
+    // one shard of the sweep, into its own database beside the sweep's, skipping what that holds
+    const grainflow::ShardId id = grainflow::parse_shard(f.shard, sweep.jobs.size());
+    sweep = grainflow::shard_of(sweep, id);
+    opt.db_path = grainflow::shard_db_path(db, id);
+    opt.done_db_paths = {db};
+  }
   opt.dry_run = f.dry_run;
   opt.checkpoint_interval_s = f.checkpoint_interval;
   opt.progress = [](const std::string& s) { std::fprintf(stderr, "grainflow sweep: %s\n", s.c_str()); };
@@ -193,7 +351,7 @@ int sweep_command(const SweepFlags& f) {
 }
 
 struct DbFlags {
-  std::string db, key, out;
+  std::string db, key, out, spec;
   std::vector<std::string> sources;
 };
 
@@ -232,14 +390,26 @@ int db_show(const DbFlags& f) {
   throw grainflow::InputError("KEY", "no record " + f.key + " in " + f.db + " (give an index from `db list` or a key)");
 }
 
+// fold the sources into DEST; with --spec, then list the sweep's jobs DEST does not hold completed
 int db_merge(const DbFlags& f) {
+  const grainflow::SweepSpec sweep = f.spec.empty() ? grainflow::SweepSpec{} : grainflow::load_sweep(f.spec);
+  for (const std::string& src : f.sources)  // a missing source is a typo, not an empty database
+    if (!std::filesystem::exists(src)) throw grainflow::InputError("SOURCES", "no database " + src);
   grainflow::ResultsDatabase dest(f.db);
-  for (const std::string& src : f.sources) {
-    const nlohmann::json other = grainflow::ResultsDatabase(src).read();
-    const std::size_t taken = dest.merge_from(other);
-    std::fprintf(stderr, "grainflow db: merged %zu records of %s into %s\n", taken, src.c_str(), f.db.c_str());
+  for (const std::string& src : f.sources) merge_into(dest, src);
+  if (f.spec.empty()) return 0;
+  const nlohmann::json records = dest.read()["records"];
+  std::size_t left = 0;
+  for (const grainflow::SweepJob& j : sweep.jobs) {
+    if (grainflow::holds_completed(records, j.key)) continue;
+    ++left;
+    std::fprintf(stderr, "grainflow db: not completed: I=%g K=%g N=%zu seed=%llu: %s\n", j.spec.inertial_number,
+                 j.spec.softness, j.spec.n, static_cast<unsigned long long>(j.spec.seed),
+                 records.contains(j.key) ? ("failed: " + records[j.key].value("error", "")).c_str() : "no record");
   }
-  return 0;
+  std::fprintf(stderr, "grainflow db: %s holds %zu of the %zu jobs of %s completed\n", f.db.c_str(),
+               sweep.jobs.size() - left, sweep.jobs.size(), f.spec.c_str());
+  return left > 0 ? 1 : 0;
 }
 
 int db_export_csv(const DbFlags& f) {
@@ -396,7 +566,10 @@ int main(int argc, char** argv) {
   CLI::App* sweep =
       app.add_subcommand("sweep", "run every (I, K) job of a sweep specification into its results database");
   sweep->add_option("SPEC", sweep_flags.spec, "sweep specification (JSON), e.g. sweeps/quick.json")->required();
-  sweep->add_option("--threads", sweep_flags.threads, "thread budget shared by the concurrent jobs, in [1, 1024]")
+  sweep
+      ->add_option("--threads", sweep_flags.threads,
+                   "thread budget shared by the concurrent jobs, in [1, 1024] (with --slurm: per array task, "
+                   "default 1)")
       ->capture_default_str();
   sweep->add_option("--db", sweep_flags.db, "results database (default: results/<sweep name>.json)");
   sweep->add_flag("--dry-run", sweep_flags.dry_run, "list the jobs still to run and their predicted cost");
@@ -404,6 +577,31 @@ int main(int argc, char** argv) {
       ->add_option("--checkpoint-interval", sweep_flags.checkpoint_interval,
                    "wall seconds between checkpoints of each running job (in <db>.checkpoints/)")
       ->capture_default_str();
+  sweep->add_option("--shard", sweep_flags.shard,
+                    "k/n: run only shard k of n (k in [1, n], n in [1, jobs]; the same partition for every k, "
+                    "balanced by predicted cost) into <db>.shard-k-of-n.json beside --db, skipping jobs "
+                    "completed in either; fold the shards in with `db merge`");
+  SlurmFlags& sl = sweep_flags.slurm;
+  sweep->add_flag("--slurm", sl.on,
+                  "write and submit a Slurm job array (task k runs --shard k/n, --threads per task, default 1) "
+                  "and a merge job after it; submits only the shards with work left; with --dry-run only writes "
+                  "the scripts");
+  sweep->add_option("--slurm-tasks", sl.tasks, "with --slurm: array tasks n, in [1, jobs] (default: one per job)");
+  sweep
+      ->add_option("--slurm-rate", sl.timing.rate,
+                   "with --slurm: particle-steps per second per thread assumed for the time limits")
+      ->capture_default_str();
+  sweep
+      ->add_option("--slurm-margin", sl.timing.margin,
+                   "with --slurm: time limit = margin x predicted + 5 min, margin in [1, 100]")
+      ->capture_default_str();
+  sweep
+      ->add_option("--slurm-requeues", sl.requeues,
+                   "with --slurm: times a task that reaches its time limit requeues itself, in [0, 100]")
+      ->capture_default_str();
+  sweep->add_option("--slurm-dir", sl.dir, "with --slurm: scripts and logs (default: <db without .json>.slurm)");
+  sweep->add_option("--slurm-arg", sl.sbatch_args,
+                    "with --slurm: an sbatch option for both jobs, e.g. --slurm-arg=--partition=short (repeatable)");
 
   DbFlags db_flags;
   CLI::App* db = app.add_subcommand("db", "inspect and combine results databases");
@@ -416,6 +614,8 @@ int main(int argc, char** argv) {
   CLI::App* db_merge_cmd = db->add_subcommand("merge", "fold databases into DEST (no duplicates)");
   db_merge_cmd->add_option("DEST", db_flags.db, "destination database (created if missing)")->required();
   db_merge_cmd->add_option("SOURCES", db_flags.sources, "databases to fold in")->required();
+  db_merge_cmd->add_option("--spec", db_flags.spec,
+                           "then list the jobs of this sweep that DEST lacks or holds failed; exit 1 if any");
   CLI::App* db_csv_cmd = db->add_subcommand("export-csv", "observables of every record as CSV");
   db_csv_cmd->add_option("DB", db_flags.db, "database")->required();
   db_csv_cmd->add_option("--out", db_flags.out, "CSV path (default: standard output)");
@@ -449,6 +649,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run) return run_command(run_flags);
+    sweep_flags.threads_given = sweep->count("--threads") > 0;
     if (*sweep) return sweep_command(sweep_flags);
     if (*fit) return fit_command(fit_flags);
     if (*repro) return reproduce_command(repro_flags);
