@@ -45,8 +45,13 @@ double task_time_limit_s(const std::vector<double>& job_costs, int threads, cons
     sum += c;
     largest = std::max(largest, c);
   }
-  const double t = static_cast<double>(std::max(1, threads));
-  const double predicted = (sum / t + (1.0 - 1.0 / t) * largest) / timing.rate;
+  // no more jobs than threads: all start at once, each with at least threads / jobs threads
+  // (scheduler.hpp); more: one thread each, and list scheduling ends within Graham's bound
+  const std::size_t t = static_cast<std::size_t>(std::max(1, threads));
+  const double predicted =
+      job_costs.size() <= t
+          ? largest / (timing.rate * static_cast<double>(t / std::max<std::size_t>(1, job_costs.size())))
+          : (sum / static_cast<double>(t) + (1.0 - 1.0 / static_cast<double>(t)) * largest) / timing.rate;
   return std::max(60.0, 60.0 * std::ceil((timing.margin * predicted + timing.slack_s) / 60.0));
 }
 

@@ -44,11 +44,15 @@ TEST(SlurmScript, TimeIsRoundedUpToWholeMinutes) {
   EXPECT_EQ(slurm_time(25 * 3600 + 1), "1-01:01:00");
 }
 
-TEST(SlurmScript, TimeLimitIsGrahamsBoundTimesMarginPlusSlack) {
+TEST(SlurmScript, TimeLimitFollowsTheSchedulerTimesMarginPlusSlack) {
   const SlurmTiming t{1e6, 2.0, 300};
-  // one thread: the sum; 4 threads: sum/4 + 3/4 of the largest
+  // more jobs than threads: Graham's bound, sum / threads + (1 - 1 / threads) max
   EXPECT_DOUBLE_EQ(task_time_limit_s({6e8, 6e8}, 1, t), 2 * 1200 + 300);
-  EXPECT_DOUBLE_EQ(task_time_limit_s({1.2e9, 1.2e9, 1.2e9, 1.2e9}, 4, t), 2 * (1200 + 900) + 300);
+  EXPECT_DOUBLE_EQ(task_time_limit_s({1.2e9, 1.2e9, 1.2e9, 1.2e9, 1.2e9}, 4, t), 2 * (1500 + 900) + 300);
+  // no more jobs than threads: the largest on its share of the threads
+  EXPECT_DOUBLE_EQ(task_time_limit_s({1.2e9}, 4, t), 2 * 300 + 300);
+  EXPECT_DOUBLE_EQ(task_time_limit_s({1.2e9, 6e8}, 5, t), 2 * 600 + 300);
+  EXPECT_DOUBLE_EQ(task_time_limit_s({1.2e9, 1.2e9, 1.2e9, 1.2e9}, 4, t), 2 * 1200 + 300);
   // whole minutes
   EXPECT_DOUBLE_EQ(task_time_limit_s({1e6}, 1, t), 360);
 }

@@ -15,7 +15,8 @@ namespace grainflow {
 
 // how wall time is predicted from particle-steps
 struct SlurmTiming {
-  double rate = 1e7;     // particle-steps per second per thread (measured: 1.7e7 to 3.4e7 here)
+  // particle-steps per second per thread; measured here: 1.7e7 (N = 1e4), 2.1e7 to 3.4e7 (N = 1e3)
+  double rate = 1.5e7;
   double margin = 2.0;   // the prediction is multiplied by this
   double slack_s = 300;  // and this added: start-up, file system, a slow node
 };
@@ -44,9 +45,11 @@ struct SlurmPlan {
   std::string resubmit_command;          // printed when something is left to run
 };
 
-// Predicted wall time of a task running jobs of these costs on `threads` threads: Graham's
-// bound on list scheduling, sum / threads + (1 - 1 / threads) max, at timing.rate per thread,
-// then times the margin plus the slack. Whole minutes, at least one.
+// The time limit of a task running jobs of these costs in a budget of `threads` threads, as
+// the scheduler runs them: with no more jobs than threads, the largest on its share
+// (threads / jobs, rounded down); with more, one thread each, within Graham's bound on list
+// scheduling, sum / threads + (1 - 1 / threads) max. At timing.rate per thread (scaling
+// assumed linear), times the margin, plus the slack; whole minutes.
 double task_time_limit_s(const std::vector<double>& job_costs, int threads, const SlurmTiming& timing);
 
 // The array tasks of a sweep split into n shards (shard.hpp): one per shard with jobs left,
