@@ -7,7 +7,7 @@
 #    checkpoints, requeues itself, and the rerun resumes from the checkpoint;
 #  - the merged database holds the same records as the local run, with bitwise the same
 #    results (everything but timings and dates);
-#  - submitting again finds nothing left to run.
+#  - a second submission while the first is queued is refused; once done, nothing is left.
 # Usage: tests/slurm/slurm_smoke.sh [GRAINFLOW_BINARY]   (root, or sudo, for the daemons)
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -37,6 +37,10 @@ read -r array merge <<<"$ids"
 [ -n "$array" ] && [ -n "$merge" ] || fail "no job ids printed (got '$ids')"
 echo "submitted array $array and merge $merge"
 logs=$work/slurm/smoke.slurm/logs
+# while they are queued, a second submission would run the same shards twice: refused
+rc=0
+"$bin" sweep "$src/sweeps/smoke.json" --slurm --db "$work/slurm/smoke.json" 2>/dev/null || rc=$?
+[ "$rc" -eq 2 ] || fail "a second submission while the first is queued gave exit status $rc"
 
 # each task carries its own time limit: the largest job's is the longest
 limits=$(for k in 1 2 3 4; do scontrol show job "${array}_$k" | sed -n 's/.*TimeLimit=\([0-9:-]*\).*/\1/p'; done | sort -u)
