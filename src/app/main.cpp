@@ -292,12 +292,17 @@ int slurm_command(const SweepFlags& f, const grainflow::SweepSpec& sweep, const 
   }
   const std::string array_id = out.substr(0, out.find_first_of(";\n"));
   // the array asked for the longest limit; each task gets its own, so the scheduler can backfill
+  // (unless the user set the time limit with --slurm-arg: theirs holds)
+  const bool user_time = std::any_of(s.sbatch_args.begin(), s.sbatch_args.end(), [](const std::string& a) {
+    return a.starts_with("--time") || a.starts_with("-t");
+  });
   double longest = 0.0;
   for (const auto& t : p.tasks) longest = std::max(longest, t.time_limit_s);
   for (const auto& t : p.tasks)
-    if (t.time_limit_s < longest && capture("scontrol update JobId=" + array_id + "_" + std::to_string(t.shard) +
-                                                " TimeLimit=" + grainflow::slurm_time(t.time_limit_s),
-                                            out) != 0)
+    if (!user_time && t.time_limit_s < longest &&
+        capture("scontrol update JobId=" + array_id + "_" + std::to_string(t.shard) +
+                    " TimeLimit=" + grainflow::slurm_time(t.time_limit_s),
+                out) != 0)
       say("could not lower the time limit of task " + std::to_string(t.shard) + "; it keeps the longest");
   if (capture("sbatch --parsable --dependency=afterany:" + array_id + " " + grainflow::shell_quote(merge_path), out) !=
           0 ||
