@@ -1,8 +1,12 @@
-// Micro-benchmarks of the engine's kernels on a sheared packing (Google Benchmark). The
-// whole time step, against LAMMPS, is `grainflow bench` and tools/bench_vs_lammps.sh.
+// Micro-benchmarks of the engine's kernels on a sheared packing (Google Benchmark), and the
+// machine's own limits for the roofline of docs/performance.md: peak double-precision FMA
+// throughput of one core and the triad bandwidth from L2 and from memory. The whole time step,
+// against LAMMPS, is `grainflow bench`, tools/bench_matrix.sh and tools/bench_vs_lammps.sh.
 #include <benchmark/benchmark.h>
 
+#include <cstddef>
 #include <memory>
+#include <vector>
 
 #include "grainflow/sim/shear_run.hpp"
 
@@ -38,6 +42,43 @@ void BM_VerletBuild(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(list.pair_count());
 }
 BENCHMARK(BM_VerletBuild)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// Peak: 16 independent chains of 8-wide FMAs, so that latency never stalls the FMA pipes.
+void BM_PeakFma(benchmark::State& state) {
+  constexpr int kLanes = 8 * 16;
+  alignas(64) double a[kLanes];
+  for (int l = 0; l < kLanes; ++l) a[l] = 1.0 + 1e-9 * l;
+  const double b = 0.999999999, c = 1e-9;
+  constexpr int kInner = 1000;
+  for (auto _ : state) {
+    for (int it = 0; it < kInner; ++it)
+#pragma omp simd
+      for (int l = 0; l < kLanes; ++l) a[l] = a[l] * b + c;
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["flops_per_s"] =
+      benchmark::Counter(2.0 * kLanes * kInner * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PeakFma);
+
+// Triad a = b + s c over arrays of n doubles: 24 bytes moved per element (no write-allocate counted).
+void BM_Triad(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double s = 0.5;
+  for (auto _ : state) {
+    double* __restrict pa = a.data();
+    const double* __restrict pb = b.data();
+    const double* __restrict pc = c.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + s * pc[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["bytes_per_s"] = benchmark::Counter(
+      24.0 * static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Triad)->Arg(1 << 14)->Arg(1 << 18)->Arg(1 << 24);  // 384 KB (L2), 6 MB (L3), 384 MB (memory)
 
 }  // namespace
 

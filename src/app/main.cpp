@@ -16,6 +16,7 @@
 #include "grainflow/core/stop_request.hpp"
 #include "grainflow/core/version.hpp"
 #include "grainflow/fit/paper_laws.hpp"
+#include "grainflow/sim/flow_measurement.hpp"
 #include "grainflow/sim/shear_run.hpp"
 #include "grainflow/sim/state_io.hpp"
 #include "grainflow/sweep/results_database.hpp"
@@ -124,13 +125,20 @@ int bench_command(RunFlags& f, const BenchFlags& b) {
   // reach a sheared state before timing
   const auto warm = static_cast<long long>(b.warm_strain / (f.spec.inertial_number * sim->dt()));
   sim->run_steps(warm);
+  // the run's own measurement, timed apart: it samples on its plan and does nothing in between
+  grainflow::FlowMeasurement meas(*sim, grainflow::plan_for(f.spec.inertial_number, f.spec.softness, sim->dt(),
+                                                            f.spec.samples_per_strain, f.spec.profile_bins));
   std::vector<double> rates;
   nlohmann::json phases = nlohmann::json::array();
   for (int r = 0; r < b.repeats; ++r) {
     sim->reset_phase_times();
     const auto builds0 = sim->list_builds();
+    const double meas0 = meas.wall_seconds();
     const auto t0 = std::chrono::steady_clock::now();
-    sim->run_steps(b.steps);
+    for (long long k = 0; k < b.steps; ++k) {
+      sim->step();
+      meas.after_step(*sim);
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rates.push_back(static_cast<double>(f.spec.n) * static_cast<double>(b.steps) / wall);
     const auto& pt = sim->phase_times();
@@ -140,7 +148,8 @@ int bench_command(RunFlags& f, const BenchFlags& b) {
                        {{"neighbor", pt.neighbor * per},
                         {"forces", pt.forces * per},
                         {"integrate", pt.integrate * per},
-                        {"pressure", pt.pressure * per}}},
+                        {"pressure", pt.pressure * per},
+                        {"measurement", (meas.wall_seconds() - meas0) * per}}},
                       {"list_builds", sim->list_builds() - builds0}});
   }
   std::vector<double> sorted = rates;

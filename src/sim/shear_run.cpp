@@ -170,6 +170,7 @@ static SimParams sim_params(const ShearRunSpec& spec) {
   params.steps_per_collision = spec.steps_per_collision;
   params.skin = spec.skin;
   params.threads = spec.threads;
+  params.min_grains_per_thread = spec.min_grains_per_thread;
   return params;
 }
 

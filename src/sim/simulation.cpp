@@ -40,9 +40,10 @@ Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
     throw InputError("skin", "must be in (0, 2] [d] (got " + std::to_string(params_.skin) + ")");
   if (!(params_.pressure.response_time > 0.0))
     throw InputError("pressure-response", "must be > 0 (got " + std::to_string(params_.pressure.response_time) + ")");
-  // a thread per kMinGrainsPerThread grains at most: below that the parallel regions cost more
-  // than they share (results do not depend on the thread count, docs/model.md §13)
-  const auto most = static_cast<int>(std::max<std::size_t>(1, p_.size() / kMinGrainsPerThread));
+  // a thread per min_grains_per_thread grains at most (results do not depend on the thread
+  // count, docs/model.md §13)
+  const auto most =
+      static_cast<int>(std::max<std::size_t>(1, p_.size() / std::max<std::size_t>(1, params_.min_grains_per_thread)));
   params_.threads = std::clamp(params_.threads, 1, most);
   dt_ = stable_time_step(p_, law_, params_.steps_per_collision);
   double r_max = 0.0;

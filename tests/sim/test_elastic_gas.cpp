@@ -26,7 +26,7 @@ double total_energy(const Simulation& sim) {
 
 TEST(ElasticGas, ConservesEnergyAndMomentum) {
   PackingSpec ps;
-  ps.n = 800;  // two threads at kMinGrainsPerThread = 400
+  ps.n = 400;
   ps.initial_fraction = 0.45;
   ps.seed = 3;
   RandomGas gas = random_gas(ps, 1.0);
@@ -41,6 +41,7 @@ TEST(ElasticGas, ConservesEnergyAndMomentum) {
   sp.contact.friction = 0.0;
   sp.control = CellControl::Fixed;
   sp.threads = 2;
+  sp.min_grains_per_thread = 1;  // threaded even at this size
   Simulation sim(sp, gas.grains, gas.box);
   const double e0 = total_energy(sim);
   double px0 = 0, py0 = 0, pscale = 0;

@@ -143,7 +143,8 @@ TEST(HardCases, TheLeesEdwardsShiftAfterTenMillionStrainUnitsChangesNothing) {
 }
 
 TEST(HardCases, AWholeRunIsBitwiseTheSameForTheSameSeedOnOneOrTwoThreads) {
-  ShearRunSpec s = spec(0.2, 1000, 2.0);  // 1000 grains: 2 threads are used (kMinGrainsPerThread)
+  ShearRunSpec s = spec(0.2, 300, 3.0);
+  s.min_grains_per_thread = 1;  // threaded even at this size
   s.threads = 1;
   const nlohmann::json one = run_shear(s), again = run_shear(s);
   s.threads = 2;

@@ -12,6 +12,7 @@ Particles sheared_state(int threads) {
   s.inertial_number = 0.1;
   s.n = 1200;
   s.threads = threads;
+  s.min_grains_per_thread = 1;  // threaded even at this size
   s.seed = 8;
   nlohmann::json prep;
   auto sim = prepare_shear(s, prep);

@@ -20,8 +20,9 @@ struct ShearRunSpec {
   double strain = 5.0;           // sheared strain units after the start of shear
   std::uint64_t seed = 1;
   int threads = 1;
-  double steps_per_collision = 50.0;  // n_c
-  double skin = 0.2;                  // [d]
+  std::size_t min_grains_per_thread = 2500;  // see SimParams; tests lower it to run small systems threaded
+  double steps_per_collision = 50.0;         // n_c
+  double skin = 0.2;                         // [d]
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;

@@ -22,9 +22,6 @@ namespace grainflow {
 // (isotropic compression during preparation).
 enum class CellControl { Fixed, NormalStressY, IsotropicXY };
 
-// Fewest grains per OpenMP thread: smaller runs use fewer threads than asked (bench: issue 6).
-inline constexpr std::size_t kMinGrainsPerThread = 400;
-
 struct SimParams {
   ContactSpec contact;
   double density = 1.0;               // rho, areal [mass/d^2]
@@ -34,6 +31,10 @@ struct SimParams {
   int sort_every_builds = 10;  // reorder grains along the cells every so many list builds (0: never)
   PressureControl pressure;    // target and response time
   int threads = 1;
+  // fewest grains per OpenMP thread: smaller runs use fewer threads than asked, since below it
+  // the parallel regions cost more than they share (N = 1000 runs 1.36x faster on 1 thread
+  // than on 2, N = 10^4 1.87x faster on 2: docs/performance.md); results do not depend on it
+  std::size_t min_grains_per_thread = 2500;
 };
 
 // Stress in the compression-positive convention, sigma_ab = (1/A) [sum_c f_a r_b + sum_i m u_a u_b],
