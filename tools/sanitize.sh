@@ -13,7 +13,7 @@ case $kind in
       tools/setup.sh
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
     # the three longest hard cases run the same code as the short ones, 5x slower under ASan
-    ctest --test-dir build-asan --output-on-failure -E "HardCases\.(Frictionless|ElasticFrictional|SizeRatio)"
+    ctest --test-dir build-asan -j2 --output-on-failure -E "HardCases\.(Frictionless|ElasticFrictional|SizeRatio)"
     ;;
   thread)
     for p in clang libomp-dev; do
