@@ -6,7 +6,13 @@ target_compile_definitions(grainflow_tests PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE
 include(GoogleTest)
 # ctest -j2 runs two 2-thread tests on 2 cores: threads that spin at OpenMP barriers would then
 # starve the ones with work (measured: a 23 s test took over 10 minutes), so tests block instead
-gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+# (not under ThreadSanitizer: libomp's sleeping barrier is not annotated for it and reports a
+# race inside libomp's own mutex; that run is serial anyway)
+if(GRAINFLOW_SANITIZE MATCHES "thread")
+  gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+else()
+  gtest_discover_tests(grainflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+endif()
 
 # The command line itself: bad input is refused with exit status 2 and no output file.
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_input.sh $<TARGET_FILE:grainflow>)
