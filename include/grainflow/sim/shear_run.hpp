@@ -20,9 +20,10 @@ struct ShearRunSpec {
   double strain = 5.0;           // sheared strain units after the start of shear
   std::uint64_t seed = 1;
   int threads = 1;
-  std::size_t min_grains_per_thread = 2500;  // see SimParams; tests lower it to run small systems threaded
-  double steps_per_collision = 50.0;         // n_c
-  double skin = 0.2;                         // [d]
+  // see SimParams (its default, stated once); tests lower it to run small systems threaded
+  std::size_t min_grains_per_thread = SimParams{}.min_grains_per_thread;
+  double steps_per_collision = 50.0;  // n_c
+  double skin = 0.2;                  // [d]
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;
