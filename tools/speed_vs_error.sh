@@ -2,9 +2,12 @@
 # Speed against error (docs/speed-vs-error.md): each shortcut of a run against a high-fidelity
 # reference at the same state point, measured as one sweep per setting into one database.
 #   (I, K) = (0.1, 1e-3): reference n_c = 100, N = 2000, 20 strain units, 4 seeds; then
-#     n_c in {10, 20, 50}, N in {500, 1000}, strain in {5, 10}, skin in {0.1, 0.4} (one lever at a time)
+#     n_c in {10, 20, 50, 200}, N in {500, 1000, 5000, 10^4}, strain in {5, 10}, skin in {0.1, 0.4}
+#     (one lever at a time)
+#   (I, K) = (0.01, 1e-3): reference n_c = 100, N = 2000, 10 strain units, 2 seeds; n_c in
+#     {10, 20, 50}, N = 1000, strain 5
 #   (I, K) = (0.1, 1e-5): reference n_c = 100, N = 1000, 10 strain units, 2 seeds; n_c in {10, 20, 50}
-# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 15 minutes on 2 cores.
+# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 25 minutes on 2 cores.
 # Usage: tools/speed_vs_error.sh [DB=results/speed_vs_error.json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,10 +26,14 @@ J
 }
 s4="1, 2, 3, 4"
 setting 0.1 1e-3 2000 20 100 0.2 "$s4"  # reference
-for nc in 10 20 50; do setting 0.1 1e-3 2000 20 "$nc" 0.2 "$s4"; done
-for nn in 500 1000; do setting 0.1 1e-3 "$nn" 20 50 0.2 "$s4"; done
+for nc in 10 20 50 200; do setting 0.1 1e-3 2000 20 "$nc" 0.2 "$s4"; done
+for nn in 500 1000 5000 10000; do setting 0.1 1e-3 "$nn" 20 50 0.2 "$s4"; done
 for st in 5 10; do setting 0.1 1e-3 2000 "$st" 50 0.2 "$s4"; done
 for sk in 0.1 0.4; do setting 0.1 1e-3 2000 20 50 "$sk" "$s4"; done
+setting 0.01 1e-3 2000 10 100 0.2 "1, 2"  # reference
+for nc in 10 20 50; do setting 0.01 1e-3 2000 10 "$nc" 0.2 "1, 2"; done
+setting 0.01 1e-3 1000 10 50 0.2 "1, 2"
+setting 0.01 1e-3 2000 5 50 0.2 "1, 2"
 setting 0.1 1e-5 1000 10 100 0.2 "1, 2"  # reference
 for nc in 10 20 50; do setting 0.1 1e-5 1000 10 "$nc" 0.2 "1, 2"; done
 /usr/bin/python3 tools/speed_vs_error.py "$db"

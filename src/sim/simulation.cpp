@@ -127,27 +127,47 @@ void Simulation::compute_forces(double spring_dt) {
   double* xi = history_.xi.data();
   double *pfx = pair_fx_.data(), *pfy = pair_fy_.data(), *pft = pair_ft_.data();
 
-  // pair loop: one body per pair, its force kept in the pair's slot (no write conflicts)
+  // Pair loop, in two passes over each chunk of the list (docs/performance.md):
+  // 1. every listed pair: minimum image and contact test; an apart pair gets zero force and
+  //    forgets its spring; touching pairs are compacted, in list order, with their branch vector;
+  // 2. touching pairs only (a third of the list): the contact force.
+  // Both passes are branch-free (core/select.hpp): the contact and slip tests are random, and a
+  // mispredicted branch there flushed the pipeline and serialised the long sqrt-divide chains of
+  // successive pairs; without branches they overlap (1.8x faster at N = 10^4). Sums run in list
+  // order within fixed chunks: the result does not depend on the thread count.
   auto pair_range = [=](std::size_t lo, std::size_t hi) {
     const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
     const ContactLaw l = law;
     const double h = dt;
-    std::array<double, 8> acc{};
+    alignas(64) std::uint32_t touch[kReductionChunk];
+    alignas(64) double tdx[kReductionChunk], tdy[kReductionChunk], td2[kReductionChunk];
+    alignas(64) int timage[kReductionChunk];
+    std::size_t nt = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
       const ImageDisplacement r = b.minimum_image(x[j] - x[i], y[j] - y[i]);
       const double dist2 = r.dx * r.dx + r.dy * r.dy;
       const double reach = rad[i] + rad[j];
-      if (dist2 >= reach * reach) {  // apart: no force, the spring is forgotten
-        pfx[k] = pfy[k] = pft[k] = 0.0;
-        xi[k] = 0.0;
-        continue;
-      }
+      const bool touching = dist2 < reach * reach;
+      pfx[k] = pfy[k] = pft[k] = 0.0;
+      xi[k] = select(touching, xi[k], 0.0);  // apart: the spring is forgotten
+      touch[nt] = static_cast<std::uint32_t>(k);
+      tdx[nt] = r.dx;
+      tdy[nt] = r.dy;
+      td2[nt] = dist2;
+      timage[nt] = r.k;
+      nt += touching ? 1 : 0;
+    }
+    std::array<double, 8> acc{};
+    for (std::size_t c = 0; c < nt; ++c) {
+      const std::uint32_t k = touch[c];
+      const std::uint32_t i = owner[k], j = partner[k];
+      const double rdx = tdx[c], rdy = tdy[c], dist2 = td2[c];
       const double dist = std::sqrt(dist2);
       // relative velocity of i with respect to j's image, including the Lees-Edwards jump
-      const double dvx = vx[i] - b.image_vx(vx[j], r.k);
+      const double dvx = vx[i] - b.image_vx(vx[j], timage[c]);
       const double dvy = vy[i] - vy[j];
-      const PairKinematics kin = pair_kinematics(r.dx, r.dy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
+      const PairKinematics kin = pair_kinematics(rdx, rdy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
       const ContactForce f = contact_force(l, gamma[k], kin, h, xi[k]);
       // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
       const double fxi = -f.fn * kin.nx - f.ft * kin.ny;
@@ -158,16 +178,16 @@ void Simulation::compute_forces(double spring_dt) {
       // virial with the force on j (-F_i) and the branch vector r_j - r_i; affine stiffness
       // k_n r_a^4 / r^2 of a loaded contact; a contact counts once it bears force (an overlap
       // whose clipped force is zero is parting)
-      const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
-      const double kn_over_r2 = bearing * l.kn / dist2;
-      acc[0] -= fxi * r.dx;
-      acc[1] -= fxi * r.dy;
-      acc[2] -= fyi * r.dx;
-      acc[3] -= fyi * r.dy;
-      acc[4] += kn_over_r2 * r.dx * r.dx * r.dx * r.dx;
-      acc[5] += kn_over_r2 * r.dy * r.dy * r.dy * r.dy;
+      const double bearing = select(f.fn > 0.0, 1.0, 0.0);
+      const double kn_over_r2 = bearing * l.kn * (kin.inv_dist * kin.inv_dist);  // one division a pair
+      acc[0] -= fxi * rdx;
+      acc[1] -= fxi * rdy;
+      acc[2] -= fyi * rdx;
+      acc[3] -= fyi * rdy;
+      acc[4] += kn_over_r2 * rdx * rdx * rdx * rdx;
+      acc[5] += kn_over_r2 * rdy * rdy * rdy * rdy;
       acc[6] += bearing;
-      acc[7] += f.sliding ? bearing : 0.0;
+      acc[7] += select(f.sliding, bearing, 0.0);
     }
     return acc;
   };

@@ -6,14 +6,16 @@
 #include <cmath>
 
 #include "grainflow/contact/contact_law.hpp"
+#include "grainflow/core/select.hpp"
 
 namespace grainflow {
 
 struct PairKinematics {
-  double nx, ny;  // unit normal from i to j
-  double delta;   // overlap r_i + r_j - |r_ij| [d], > 0 in contact
-  double vn;      // rate of overlap d(delta)/dt = (v_i - v_j) . n [d/t_i]
-  double vt;      // sliding velocity of i's contact point relative to j's, along t [d/t_i]
+  double nx, ny;    // unit normal from i to j
+  double delta;     // overlap r_i + r_j - |r_ij| [d], > 0 in contact
+  double vn;        // rate of overlap d(delta)/dt = (v_i - v_j) . n [d/t_i]
+  double vt;        // sliding velocity of i's contact point relative to j's, along t [d/t_i]
+  double inv_dist;  // 1 / |r_ij| [1/d]
 };
 
 // (dx, dy) = r_j - r_i (the image of j); (dvx, dvy) = v_i - v_j(image). Call only in contact.
@@ -21,6 +23,7 @@ inline PairKinematics pair_kinematics(double dx, double dy, double dist, double 
                                       double omega_i, double omega_j) {
   PairKinematics k;
   const double inv = 1.0 / dist;
+  k.inv_dist = inv;
   k.nx = dx * inv;
   k.ny = dy * inv;
   k.delta = ri + rj - dist;
@@ -46,10 +49,12 @@ inline TangentialForce tangential_force(double kt, double mu, double fn, double 
   xi += vt * dt;
   const double trial = -kt * xi;
   const double cap = mu * fn;
-  if (std::abs(trial) <= cap) return {trial, false};
-  const double ft = std::copysign(cap, trial);
-  xi = kt > 0.0 ? -ft / kt : 0.0;
-  return {ft, true};
+  // selects, not branches: a pair loop meets slip at random (core/select.hpp)
+  const bool sliding = !(std::abs(trial) <= cap);
+  const double capped = std::copysign(cap, trial);
+  const double xi_slip = select(kt > 0.0, -capped * (1.0 / kt), 0.0);  // 1/k_t: hoisted out of a pair loop
+  xi = select(sliding, xi_slip, xi);
+  return {select(sliding, capped, trial), sliding};
 }
 
 struct ContactForce {
