@@ -50,6 +50,19 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   return key;
 }
 
+SimParams sim_params(const ShearRunSpec& spec) {
+  SimParams params;
+  params.contact.softness = spec.softness;
+  params.contact.restitution = spec.restitution;
+  params.contact.friction = spec.friction;
+  params.contact.kt_over_kn = spec.kt_over_kn;
+  params.steps_per_collision = spec.steps_per_collision;
+  params.skin = spec.skin;
+  params.threads = spec.threads;
+  params.min_grains_per_thread = spec.min_grains_per_thread;
+  return params;
+}
+
 // where a blown-up run leaves its state: the given path, else beside its checkpoint
 std::string failure_state_path(const ShearRunSpec& s) {
   if (!s.failure_state.empty()) return s.failure_state;
@@ -113,10 +126,10 @@ std::size_t smallest_grain_count(const ShearRunSpec& s) {
 }
 
 double smallest_pair_collision_time(const ShearRunSpec& s) {
+  const SimParams p = sim_params(s);
   const double d_min = 1.0 - s.polydispersity;
-  const double m_eff = 0.5 * std::numbers::pi * d_min * d_min / 4.0;  // two disks of rho = 1
-  // k_n = P d / K = 1 / K, so w0 = sqrt(k_n / m_eff) (contact_law.hpp)
-  return clipped_duration_times_w0(damping_ratio_for_restitution(s.restitution)) * std::sqrt(m_eff * s.softness);
+  const double m = p.density * std::numbers::pi * d_min * d_min / 4.0;
+  return make_contact_law(p.contact).contact_duration(0.5 * m);  // two equal disks: m_eff = m / 2
 }
 
 nlohmann::json run_parameters(const ShearRunSpec& s) {
@@ -159,19 +172,6 @@ static HealthLimits health_limits(const ShearRunSpec& s) {
     }
   }
   throw SimulationError("the run blew up: " + why + saved + "; no result written (docs/robustness.md)");
-}
-
-static SimParams sim_params(const ShearRunSpec& spec) {
-  SimParams params;
-  params.contact.softness = spec.softness;
-  params.contact.restitution = spec.restitution;
-  params.contact.friction = spec.friction;
-  params.contact.kt_over_kn = spec.kt_over_kn;
-  params.steps_per_collision = spec.steps_per_collision;
-  params.skin = spec.skin;
-  params.threads = spec.threads;
-  params.min_grains_per_thread = spec.min_grains_per_thread;
-  return params;
 }
 
 std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::json& prep_json,
