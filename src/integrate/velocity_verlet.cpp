@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grainflow/core/parallel.hpp"
+
 namespace grainflow {
 
-void kick(Particles& p, double h, int threads) {
-  const long long n = static_cast<long long>(p.size());
+void kick_range(Particles& p, double h, std::size_t lo, std::size_t hi) {
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();
   double* __restrict om = p.omega.data();
@@ -15,32 +16,61 @@ void kick(Particles& p, double h, int threads) {
   const double* __restrict tq = p.torque.data();
   const double* __restrict im = p.inv_mass.data();
   const double* __restrict ii = p.inv_inertia.data();
-#pragma omp parallel for simd schedule(static) num_threads(threads)
-  for (long long i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::size_t i = lo; i < hi; ++i) {
     vx[i] += h * fx[i] * im[i];
     vy[i] += h * fy[i] * im[i];
     om[i] += h * tq[i] * ii[i];
   }
 }
 
-double drift(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale, double dt,
-             DisplacementSinceBuild& moved, int threads) {
-  const long long n = static_cast<long long>(p.size());
+double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box, CellRescale scale, double dt,
+                   DisplacementSinceBuild& moved, std::size_t lo, std::size_t hi) {
   const double gd = old_box.shear_rate();
   const double y_mid = 0.5 * old_box.ly();
+  const double lx = box.lx(), ly = box.ly();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  double* __restrict mdx = moved.dx.data();
+  double* __restrict mdy = moved.dy.data();
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) num_threads(threads)
-  for (long long ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  int left = 0;  // some grain left the cell
+  // the wrap is taken out of the loop so that the loop vectorises; few grains cross a
+  // boundary in a step, and the scan below finds them
+#pragma omp simd reduction(max : max_d2) reduction(| : left)
+  for (std::size_t i = lo; i < hi; ++i) {
     // displacement relative to the mean flow u = gammadot (y - Ly/2) e_x
-    moved.dx[i] += (p.vx[i] - gd * (p.y[i] - y_mid)) * dt;
-    moved.dy[i] += p.vy[i] * dt;
-    max_d2 = std::max(max_d2, moved.dx[i] * moved.dx[i] + moved.dy[i] * moved.dy[i]);
-    double x = (p.x[i] + dt * p.vx[i]) * scale.sx;
-    double y = (p.y[i] + dt * p.vy[i]) * scale.sy;
-    box.wrap(x, y, p.vx[i]);
-    p.x[i] = x;
-    p.y[i] = y;
+    mdx[i] += (vx[i] - gd * (y[i] - y_mid)) * dt;
+    mdy[i] += vy[i] * dt;
+    const double d2 = mdx[i] * mdx[i] + mdy[i] * mdy[i];
+    max_d2 = d2 > max_d2 ? d2 : max_d2;
+    const double xn = (x[i] + dt * vx[i]) * scale.sx;
+    const double yn = (y[i] + dt * vy[i]) * scale.sy;
+    x[i] = xn;
+    y[i] = yn;
+    // non-short-circuit tests (a NaN fails all four and counts as outside)
+    const int inside = static_cast<int>(xn >= 0.0) & static_cast<int>(xn < lx) & static_cast<int>(yn >= 0.0) &
+                       static_cast<int>(yn < ly);
+    left |= inside ^ 1;
+  }
+  if (left)
+    for (std::size_t i = lo; i < hi; ++i) box.wrap(p.x[i], p.y[i], p.vx[i]);  // a no-op inside the cell
+  return max_d2;
+}
+
+double kick_and_drift(Particles& p, double h, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box,
+                      CellRescale scale, double dt, DisplacementSinceBuild& moved, int threads) {
+  double max_d2 = 0.0;
+  // one parallel region, no barrier between the two loops: each thread drifts the block of
+  // grains it has just kicked (a region costs about 4 us on two threads of this machine:
+  // docs/performance.md)
+#pragma omp parallel num_threads(threads) reduction(max : max_d2)
+  {
+    const Block b = this_thread_block(p.size());
+    kick_range(p, h, b.lo, b.hi);
+    max_d2 = drift_range(p, old_box, box, scale, dt, moved, b.lo, b.hi);
   }
   return std::sqrt(max_d2);
 }

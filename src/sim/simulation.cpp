@@ -1,5 +1,7 @@
 #include "grainflow/sim/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +13,29 @@
 #include "grainflow/core/parallel.hpp"
 
 namespace grainflow {
+
+namespace {
+
+// sum over grains [lo, hi) of m u_a u_b (xx, xy, yy), u the velocity relative to the mean flow
+std::array<double, 3> kinetic_sums(const Particles& p, double gd, double y_mid, std::size_t lo, std::size_t hi) {
+  std::array<double, 3> acc{};
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double m = 1.0 / p.inv_mass[i];
+    const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
+    const double uy = p.vy[i];
+    acc[0] += m * ux * ux;
+    acc[1] += m * ux * uy;
+    acc[2] += m * uy * uy;
+  }
+  return acc;
+}
+
+Stress kinetic_from_sums(const std::array<double, 3>& k, double area) {
+  const double inv_area = 1.0 / area;
+  return {k[0] * inv_area, k[1] * inv_area, k[1] * inv_area, k[2] * inv_area};
+}
+
+}  // namespace
 
 double stable_time_step(const Particles& p, const ContactLaw& law, double steps_per_collision) {
   // user input is held to [kMinStepsPerCollision, 1e5] by ShearRunSpec::validate; here any
@@ -54,7 +79,7 @@ Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
 
 void Simulation::refresh() {
   rebuild_list();
-  compute_forces(0.0);  // the forces of the present state: the springs do not advance
+  compute_forces(0.0, false);  // the forces of the present state: the springs do not advance
   kinetic_ = kinetic_stress();
 }
 
@@ -114,8 +139,7 @@ void Simulation::update_pair_constants() {
   pair_ft_.assign(n_pairs, 0.0);
 }
 
-void Simulation::compute_forces(double spring_dt) {
-  const std::size_t n_pairs = list_.pair_count();
+Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool second_kick) {
   const double dt = spring_dt;
   const ContactLaw law = law_;
   const LeesEdwardsBox box = box_;
@@ -139,9 +163,9 @@ void Simulation::compute_forces(double spring_dt) {
     const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
     const ContactLaw l = law;
     const double h = dt;
-    alignas(64) std::uint32_t touch[kReductionChunk];
-    alignas(64) double tdx[kReductionChunk], tdy[kReductionChunk], td2[kReductionChunk];
-    alignas(64) int timage[kReductionChunk];
+    alignas(64) std::uint32_t touch[kPairChunk];
+    alignas(64) double tdx[kPairChunk], tdy[kPairChunk], td2[kPairChunk];
+    alignas(64) int timage[kPairChunk];
     std::size_t nt = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
@@ -191,7 +215,69 @@ void Simulation::compute_forces(double spring_dt) {
     }
     return acc;
   };
-  const std::array<double, 8> sums = chunked_sum<8>(n_pairs, params_.threads, partials8_, pair_range);
+  // gather: each grain adds its pairs in list order, then those where it is the partner
+  const std::uint32_t *row = list_.row_start.data(), *col = list_.col_start.data(), *cp = list_.col_pair.data();
+  double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
+  auto gather_range = [=](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      double gx = 0.0, gy = 0.0, gt = 0.0;
+      for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+        gx += pfx[k];
+        gy += pfy[k];
+        gt += pft[k];
+      }
+      for (std::uint32_t m = col[i]; m < col[i + 1]; ++m) {
+        const std::uint32_t k = cp[m];
+        gx -= pfx[k];
+        gy -= pfy[k];
+        gt += pft[k];  // both grains turn the same way: T_i = r_i f_t, T_j = r_j f_t
+      }
+      fx[i] = gx;
+      fy[i] = gy;
+      tq[i] = rad[i] * gt;
+    }
+  };
+
+  // One parallel region for the whole pass (a region costs about 4 us on two threads here):
+  // the pair chunks, one barrier, then per chunk of grains the gather and, in a step, the
+  // second half kick and the kinetic stress of the same grains while they are in cache. The
+  // kinetic sums use the chunks of kinetic_stress(): the same bits as a separate pass.
+  const std::size_t n = p_.size();
+  const std::size_t n_pairs = list_.pair_count();
+  const long long pair_chunks = static_cast<long long>(chunk_count(n_pairs, kPairChunk));
+  const long long grain_chunks = static_cast<long long>(chunk_count(n, kGrainChunk));
+  partials8_.assign(static_cast<std::size_t>(pair_chunks), {});
+  partials3_.assign(second_kick ? static_cast<std::size_t>(grain_chunks) : 0, {});
+  const double h = 0.5 * dt_, gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
+  SecondKickTimes times;
+  using clock = std::chrono::steady_clock;
+#pragma omp parallel num_threads(params_.threads)
+  {
+#pragma omp for schedule(static)
+    for (long long c = 0; c < pair_chunks; ++c) {
+      const Block b = chunk_block(static_cast<std::size_t>(c), n_pairs, kPairChunk);
+      partials8_[static_cast<std::size_t>(c)] = pair_range(b.lo, b.hi);
+    }
+    // implicit barrier: every pair force is in its slot
+    const bool timed = omp_get_thread_num() == 0;  // the phase split is the first thread's
+#pragma omp for schedule(static)
+    for (long long c = 0; c < grain_chunks; ++c) {
+      const Block b = chunk_block(static_cast<std::size_t>(c), n, kGrainChunk);
+      gather_range(b.lo, b.hi);
+      if (!second_kick) continue;
+      const auto t0 = timed ? clock::now() : clock::time_point{};
+      kick_range(p_, h, b.lo, b.hi);
+      const auto t1 = timed ? clock::now() : clock::time_point{};
+      partials3_[static_cast<std::size_t>(c)] = kinetic_sums(p_, gd, y_mid, b.lo, b.hi);
+      if (timed) {
+        const auto t2 = clock::now();
+        times.kick += std::chrono::duration<double>(t1 - t0).count();
+        times.kinetic += std::chrono::duration<double>(t2 - t1).count();
+      }
+    }
+  }
+
+  const std::array<double, 8> sums = sum_in_order(partials8_);
   const double inv_area = 1.0 / box_.area();
   summary_.contact = {sums[0] * inv_area, sums[1] * inv_area, sums[2] * inv_area, sums[3] * inv_area};
   summary_.stiffness_xx = sums[4] * inv_area;
@@ -200,50 +286,20 @@ void Simulation::compute_forces(double spring_dt) {
   summary_.sliding = sums[7];
   if (!std::isfinite(sums[0] + sums[3]))
     throw SimulationError("non-finite contact force at step " + std::to_string(steps_) + " (time step too large?)");
-
-  // gather: each grain adds its pairs in list order, then those where it is the partner
-  const std::uint32_t *row = list_.row_start.data(), *col = list_.col_start.data(), *cp = list_.col_pair.data();
-  double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
-  const long long n = static_cast<long long>(p_.size());
-#pragma omp parallel for schedule(static) num_threads(params_.threads)
-  for (long long ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    double gx = 0.0, gy = 0.0, gt = 0.0;
-    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-      gx += pfx[k];
-      gy += pfy[k];
-      gt += pft[k];
-    }
-    for (std::uint32_t m = col[i]; m < col[i + 1]; ++m) {
-      const std::uint32_t k = cp[m];
-      gx -= pfx[k];
-      gy -= pfy[k];
-      gt += pft[k];  // both grains turn the same way: T_i = r_i f_t, T_j = r_j f_t
-    }
-    fx[i] = gx;
-    fy[i] = gy;
-    tq[i] = rad[i] * gt;
+  if (second_kick) {
+    kinetic_ = kinetic_from_sums(sum_in_order(partials3_), box_.area());
+    if (!std::isfinite(kinetic_.xx + kinetic_.yy))
+      throw SimulationError("non-finite velocity at step " + std::to_string(steps_));
   }
+  return times;
 }
 
 Stress Simulation::kinetic_stress() const {
   const double gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
-  const Particles& p = p_;
   const std::array<double, 3> k =
-      chunked_sum<3>(p.size(), params_.threads, partials3_, [&](std::size_t lo, std::size_t hi) {
-        std::array<double, 3> acc{};
-        for (std::size_t i = lo; i < hi; ++i) {
-          const double m = 1.0 / p.inv_mass[i];
-          const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
-          const double uy = p.vy[i];
-          acc[0] += m * ux * ux;
-          acc[1] += m * ux * uy;
-          acc[2] += m * uy * uy;
-        }
-        return acc;
-      });
-  const double inv_area = 1.0 / box_.area();
-  return {k[0] * inv_area, k[1] * inv_area, k[1] * inv_area, k[2] * inv_area};
+      chunked_sum<3>(p_.size(), kGrainChunk, params_.threads, partials3_,
+                     [&](std::size_t lo, std::size_t hi) { return kinetic_sums(p_, gd, y_mid, lo, hi); });
+  return kinetic_from_sums(k, box_.area());
 }
 
 Stress Simulation::stress() const {
@@ -289,40 +345,31 @@ void Simulation::step() {
   };
   PhaseTimes& pt = phase_times_;
 
-  // 1. first half kick with the forces at t
-  kick(p_, 0.5 * dt_, params_.threads);
-  lap(pt.integrate);
-
-  // 2. the cell: lengths from the pressure control (stress at t), shift from the shear
+  // 1. the cell: lengths from the pressure control (stress at t), shift from the shear
   const LeesEdwardsBox old_box = box_;
   const CellRescale scale = cell_rescale();
   box_.advance_shift(dt_);
   box_.set_lengths(box_.lx() * scale.sx, box_.ly() * scale.sy);
   lap(pt.pressure);
 
-  // 3. drift, affine rescale and Lees-Edwards wrap; displacement since the list was built
-  const double d_max = drift(p_, old_box, box_, scale, dt_, moved_, params_.threads);
+  // 2. first half kick with the forces at t; drift, affine rescale and Lees-Edwards wrap;
+  //    displacement since the list was built
+  const double d_max = kick_and_drift(p_, 0.5 * dt_, old_box, box_, scale, dt_, moved_, params_.threads);
   moved_.strain += old_box.shear_rate() * dt_;
   moved_.log_dilation += std::abs(std::log(scale.sx)) + std::abs(std::log(scale.sy));
   lap(pt.integrate);
 
-  // 4. a new list only once the skin may be spent
+  // 3. a new list only once the skin may be spent
   if (list_is_stale(d_max, moved_.strain, moved_.log_dilation, longest_contact_, params_.skin)) rebuild_list();
   lap(pt.neighbor);
 
-  // 5. forces at t + dt (with the contact stress and stiffness); springs advance by v_t dt
-  compute_forces(dt_);
+  // 4. forces at t + dt (with the contact stress and stiffness), springs advanced by v_t dt;
+  //    then the second half kick and the kinetic stress read by the next pressure update
+  const SecondKickTimes kick_times = compute_forces(dt_, true);
   lap(pt.forces);
-
-  // 6. second half kick
-  kick(p_, 0.5 * dt_, params_.threads);
-  lap(pt.integrate);
-
-  // 7. kinetic stress, read by the next pressure update
-  kinetic_ = kinetic_stress();
-  if (!std::isfinite(kinetic_.xx + kinetic_.yy))
-    throw SimulationError("non-finite velocity at step " + std::to_string(steps_));
-  lap(pt.pressure);
+  pt.forces -= kick_times.kick + kick_times.kinetic;
+  pt.integrate += kick_times.kick;
+  pt.pressure += kick_times.kinetic;
 
   time_ += dt_;
   strain_ += old_box.shear_rate() * dt_;

@@ -21,11 +21,15 @@ Particles sheared_state(int threads) {
 }
 }  // namespace
 
-TEST(ThreadDeterminism, OneAndTwoThreadsGiveTheSameTrajectory) {
-  const Particles a = sheared_state(1), b = sheared_state(2);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vy, b.vy);
-  EXPECT_EQ(a.omega, b.omega);
+TEST(ThreadDeterminism, OneTwoAndThreeThreadsGiveTheSameTrajectory) {
+  // three threads split the 1200 grains and the pair chunks unevenly
+  const Particles a = sheared_state(1);
+  for (int threads : {2, 3}) {
+    const Particles b = sheared_state(threads);
+    EXPECT_EQ(a.x, b.x) << threads << " threads";
+    EXPECT_EQ(a.y, b.y) << threads << " threads";
+    EXPECT_EQ(a.vx, b.vx) << threads << " threads";
+    EXPECT_EQ(a.vy, b.vy) << threads << " threads";
+    EXPECT_EQ(a.omega, b.omega) << threads << " threads";
+  }
 }

@@ -9,28 +9,53 @@
 
 namespace grainflow {
 
-inline constexpr std::size_t kReductionChunk = 2048;
+// Pair loops run in chunks of this many listed pairs (it also sizes the pair loop's
+// compaction buffers on the stack).
+inline constexpr std::size_t kPairChunk = 2048;
+// Grain loops run in chunks of this many grains: small enough that two threads share 10^4
+// grains evenly (chunks of 2048 split them 3:2, and the faster thread waited at the barrier:
+// docs/performance.md).
+inline constexpr std::size_t kGrainChunk = 512;
 
-// Sum over [0, n) on `threads` threads of range_body(lo, hi) -> std::array<double, M>, the
-// sum over one chunk [lo, hi). The chunks are fixed (kReductionChunk elements) and added in
-// order: deterministic. `partials` is caller-owned scratch so that the time-step loop does
-// not allocate. The body sees a whole range so it can hoist its constants into registers.
-template <std::size_t M, class RangeBody>
-std::array<double, M> chunked_sum(std::size_t n, int threads, std::vector<std::array<double, M>>& partials,
-                                  RangeBody&& range_body) {
-  const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
-  partials.assign(chunks, std::array<double, M>{});
-  const long long nchunks = static_cast<long long>(chunks);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (long long c = 0; c < nchunks; ++c) {
-    const std::size_t lo = static_cast<std::size_t>(c) * kReductionChunk;
-    const std::size_t hi = std::min(n, lo + kReductionChunk);
-    partials[static_cast<std::size_t>(c)] = range_body(lo, hi);
-  }
+// [lo, hi) of chunk c of [0, n)
+struct Block {
+  std::size_t lo, hi;
+};
+inline std::size_t chunk_count(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
+inline Block chunk_block(std::size_t c, std::size_t n, std::size_t chunk) {
+  return {c * chunk, std::min(n, (c + 1) * chunk)};
+}
+
+// The chunk sums added in chunk order (the one order every caller uses: same bits everywhere).
+template <std::size_t M>
+std::array<double, M> sum_in_order(const std::vector<std::array<double, M>>& partials) {
   std::array<double, M> total{};
   for (const auto& p : partials)
     for (std::size_t m = 0; m < M; ++m) total[m] += p[m];
   return total;
+}
+
+// Inside a parallel region: the calling thread's contiguous block of [0, n) (a static
+// schedule). Loops that split [0, n) this way give each thread the same elements, so one may
+// follow another without a barrier when element i depends only on element i.
+Block this_thread_block(std::size_t n);
+
+// Sum over [0, n) on `threads` threads of range_body(lo, hi) -> std::array<double, M>, the
+// sum over one chunk [lo, hi) of `chunk` elements, the chunks added in order: deterministic.
+// `partials` is caller-owned scratch so that the time-step loop does not allocate. The body
+// sees a whole range so it can hoist its constants into registers.
+template <std::size_t M, class RangeBody>
+std::array<double, M> chunked_sum(std::size_t n, std::size_t chunk, int threads,
+                                  std::vector<std::array<double, M>>& partials, RangeBody&& range_body) {
+  const std::size_t chunks = chunk_count(n, chunk);
+  partials.assign(chunks, std::array<double, M>{});
+  const long long nchunks = static_cast<long long>(chunks);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long c = 0; c < nchunks; ++c) {
+    const Block b = chunk_block(static_cast<std::size_t>(c), n, chunk);
+    partials[static_cast<std::size_t>(c)] = range_body(b.lo, b.hi);
+  }
+  return sum_in_order(partials);
 }
 
 }  // namespace grainflow

@@ -119,8 +119,13 @@ class Simulation {
   void rebuild_list();
   void sort_grains();
   void update_pair_constants();  // damping of each pair and its force slots, after a new list
-  // pair forces; each spring advances by v_t spring_dt (0: evaluate without advancing)
-  void compute_forces(double spring_dt);
+  // Pair forces; each spring advances by v_t spring_dt (0: evaluate without advancing). With
+  // second_kick, each grain then gets the second half kick and the kinetic stress is summed,
+  // in the same parallel region; returns the first thread's time in those two [s].
+  struct SecondKickTimes {
+    double kick = 0.0, kinetic = 0.0;
+  };
+  SecondKickTimes compute_forces(double spring_dt, bool second_kick);
   CellRescale cell_rescale();
 
   SimParams params_;
