@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <type_traits>
 
 #include "grainflow/contact/contact_force.hpp"
 #include "grainflow/core/input_error.hpp"
@@ -154,11 +155,12 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   // Pair loop, in two passes over each chunk of the list (docs/performance.md):
   // 1. every listed pair: minimum image and contact test; an apart pair gets zero force and
   //    forgets its spring; touching pairs are compacted, in list order, with their branch vector;
-  // 2. touching pairs only (a third of the list): the contact force.
-  // Both passes are branch-free (core/select.hpp): the contact and slip tests are random, and a
-  // mispredicted branch there flushed the pipeline and serialised the long sqrt-divide chains of
-  // successive pairs; without branches they overlap (1.8x faster at N = 10^4). Sums run in list
-  // order within fixed chunks: the result does not depend on the thread count.
+  // 2. touching pairs only (a third of the list): the contact force, vectorised.
+  // Both passes are branch-free (core/select.hpp, and blends in the vector loop): the contact
+  // and slip tests are random, and a mispredicted branch there flushed the pipeline and
+  // serialised the long sqrt-divide chains of successive pairs; without branches they overlap
+  // (1.8x faster at N = 10^4). Sums run in list order within fixed chunks: the result does not
+  // depend on the thread count.
   auto pair_range = [=](std::size_t lo, std::size_t hi) {
     const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
     const ContactLaw l = law;
@@ -182,37 +184,76 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       timage[nt] = r.k;
       nt += touching ? 1 : 0;
     }
+    // Pass 2, per block of touching pairs, in three loops: (a) gather each pair's inputs into
+    // contiguous buffers; (b) the force, a loop without branches over those buffers that the
+    // compiler vectorises (8 pairs an AVX-512 instruction; 1.15x on the whole step); (c) the
+    // spring and force slots back in list order, and the sums, in list order.
     std::array<double, 8> acc{};
-    for (std::size_t c = 0; c < nt; ++c) {
-      const std::uint32_t k = touch[c];
-      const std::uint32_t i = owner[k], j = partner[k];
-      const double rdx = tdx[c], rdy = tdy[c], dist2 = td2[c];
-      const double dist = std::sqrt(dist2);
-      // relative velocity of i with respect to j's image, including the Lees-Edwards jump
-      const double dvx = vx[i] - b.image_vx(vx[j], timage[c]);
-      const double dvy = vy[i] - vy[j];
-      const PairKinematics kin = pair_kinematics(rdx, rdy, dist, rad[i], rad[j], dvx, dvy, om[i], om[j]);
-      const ContactForce f = contact_force(l, gamma[k], kin, h, xi[k]);
-      // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
-      const double fxi = -f.fn * kin.nx - f.ft * kin.ny;
-      const double fyi = -f.fn * kin.ny + f.ft * kin.nx;
-      pfx[k] = fxi;
-      pfy[k] = fyi;
-      pft[k] = f.ft;
-      // virial with the force on j (-F_i) and the branch vector r_j - r_i; affine stiffness
-      // k_n r_a^4 / r^2 of a loaded contact; a contact counts once it bears force (an overlap
-      // whose clipped force is zero is parting)
-      const double bearing = select(f.fn > 0.0, 1.0, 0.0);
-      const double kn_over_r2 = bearing * l.kn * (kin.inv_dist * kin.inv_dist);  // one division a pair
-      acc[0] -= fxi * rdx;
-      acc[1] -= fxi * rdy;
-      acc[2] -= fyi * rdx;
-      acc[3] -= fyi * rdy;
-      acc[4] += kn_over_r2 * rdx * rdx * rdx * rdx;
-      acc[5] += kn_over_r2 * rdy * rdy * rdy * rdy;
-      acc[6] += bearing;
-      acc[7] += select(f.sliding, bearing, 0.0);
-    }
+    auto force_blocks = [&](auto frictional) {
+      for (std::size_t c0 = 0; c0 < nt; c0 += kForceBlock) {
+        const std::size_t m = std::min(kForceBlock, nt - c0);
+        alignas(64) double gdvx[kForceBlock], gdvy[kForceBlock], gri[kForceBlock], grj[kForceBlock];
+        alignas(64) double gomi[kForceBlock], gomj[kForceBlock], ggam[kForceBlock], gxi[kForceBlock];
+        for (std::size_t c = 0; c < m; ++c) {
+          const std::uint32_t k = touch[c0 + c];
+          const std::uint32_t i = owner[k], j = partner[k];
+          // relative velocity of i with respect to j's image, including the Lees-Edwards jump
+          gdvx[c] = vx[i] - b.image_vx(vx[j], timage[c0 + c]);
+          gdvy[c] = vy[i] - vy[j];
+          gri[c] = rad[i];
+          grj[c] = rad[j];
+          gomi[c] = om[i];
+          gomj[c] = om[j];
+          ggam[c] = gamma[k];
+          gxi[c] = xi[k];
+        }
+        alignas(64) double ofx[kForceBlock], ofy[kForceBlock], oft[kForceBlock];
+        alignas(64) double okn[kForceBlock], obear[kForceBlock], oslide[kForceBlock];
+#pragma omp simd
+        for (std::size_t c = 0; c < m; ++c) {
+          const double rdx = tdx[c0 + c], rdy = tdy[c0 + c];
+          const double dist = std::sqrt(td2[c0 + c]);
+          const PairKinematics kin =
+              pair_kinematics(rdx, rdy, dist, gri[c], grj[c], gdvx[c], gdvy[c], gomi[c], gomj[c]);
+          double spring = gxi[c];
+          const ContactForce f = frictional ? frictional_contact_force(l, ggam[c], kin, h, spring)
+                                            : frictionless_contact_force(l, ggam[c], kin, spring);
+          gxi[c] = spring;
+          // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
+          ofx[c] = -f.fn * kin.nx - f.ft * kin.ny;
+          ofy[c] = -f.fn * kin.ny + f.ft * kin.nx;
+          oft[c] = f.ft;
+          // a contact counts once it bears force (an overlap whose clipped force is zero is
+          // parting); affine stiffness k_n r_a^4 / r^2 of a loaded contact. A ternary, not
+          // select(): GCC turned select(f_n > 0) into a branch, which stops vectorisation.
+          const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
+          obear[c] = bearing;
+          okn[c] = bearing * l.kn * (kin.inv_dist * kin.inv_dist);  // one division a pair
+          oslide[c] = f.sliding ? bearing : 0.0;
+        }
+        for (std::size_t c = 0; c < m; ++c) {
+          const std::uint32_t k = touch[c0 + c];
+          xi[k] = gxi[c];
+          pfx[k] = ofx[c];
+          pfy[k] = ofy[c];
+          pft[k] = oft[c];
+          // virial with the force on j (-F_i) and the branch vector r_j - r_i
+          const double rdx = tdx[c0 + c], rdy = tdy[c0 + c];
+          acc[0] -= ofx[c] * rdx;
+          acc[1] -= ofx[c] * rdy;
+          acc[2] -= ofy[c] * rdx;
+          acc[3] -= ofy[c] * rdy;
+          acc[4] += okn[c] * rdx * rdx * rdx * rdx;
+          acc[5] += okn[c] * rdy * rdy * rdy * rdy;
+          acc[6] += obear[c];
+          acc[7] += oslide[c];
+        }
+      }
+    };
+    if (l.mu == 0.0)
+      force_blocks(std::false_type{});  // no tangential spring, torque or slip test
+    else
+      force_blocks(std::true_type{});
     return acc;
   };
   // gather: each grain adds its pairs in list order, then those where it is the partner

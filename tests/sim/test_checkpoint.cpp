@@ -28,7 +28,7 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOneBitwise) {
   s.checkpoint = testing::TempDir() + "/resume.cbor";
   std::filesystem::remove(s.checkpoint);
   s.checkpoint_interval_s = 1e6;  // only at the wall limit
-  s.wall_limit_s = 0.05;
+  s.wall_limit_s = 0.01;  // several stops even on a fast machine (0.05 s gave only 2 here once the kernel sped up)
   int interruptions = 0;
   nlohmann::json resumed;
   for (;;) {

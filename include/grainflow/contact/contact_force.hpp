@@ -62,15 +62,25 @@ struct ContactForce {
   bool sliding;
 };
 
-inline ContactForce contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
-                                  double& xi) {
+// The two forms of the contact force, each without a test so that a loop over contacts
+// vectorises; contact_force picks one by mu.
+inline ContactForce frictionless_contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k,
+                                               double& xi) {
+  xi = 0.0;  // frictionless: no spring to keep
+  return {normal_force(law.kn, gamma_n, k.delta, k.vn), 0.0, false};
+}
+
+inline ContactForce frictional_contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
+                                             double& xi) {
   const double fn = normal_force(law.kn, gamma_n, k.delta, k.vn);
-  if (law.mu == 0.0) {  // frictionless: no spring to keep
-    xi = 0.0;
-    return {fn, 0.0, false};
-  }
   const TangentialForce t = tangential_force(law.kt, law.mu, fn, k.vt, dt, xi);
   return {fn, t.ft, t.sliding};
+}
+
+inline ContactForce contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
+                                  double& xi) {
+  return law.mu == 0.0 ? frictionless_contact_force(law, gamma_n, k, xi)
+                       : frictional_contact_force(law, gamma_n, k, dt, xi);
 }
 
 }  // namespace grainflow

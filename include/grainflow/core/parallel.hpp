@@ -12,6 +12,9 @@ namespace grainflow {
 // Pair loops run in chunks of this many listed pairs (it also sizes the pair loop's
 // compaction buffers on the stack).
 inline constexpr std::size_t kPairChunk = 2048;
+// The pair loop's force pass works on blocks of this many touching pairs: its contiguous
+// buffers (14 arrays of doubles) stay in the L1 cache.
+inline constexpr std::size_t kForceBlock = 256;
 // Grain loops run in chunks of this many grains: small enough that two threads share 10^4
 // grains evenly (chunks of 2048 split them 3:2, and the faster thread waited at the barrier:
 // docs/performance.md).
