@@ -80,6 +80,42 @@ void BM_Triad(benchmark::State& state) {
 }
 BENCHMARK(BM_Triad)->Arg(1 << 14)->Arg(1 << 18)->Arg(1 << 24);  // 384 KB (L2), 6 MB (L3), 384 MB (memory)
 
+// The price of synchronisation, which sets how many parallel regions a time step can afford
+// (docs/performance.md): a parallel region over a loop of n element-wise updates on `threads`
+// threads, against the same loop alone (threads = 0); and a barrier inside one region.
+void BM_ParallelRegion(benchmark::State& state) {
+  const auto n = static_cast<long long>(state.range(0));
+  const auto threads = static_cast<int>(state.range(1));
+  std::vector<double> a(static_cast<std::size_t>(n), 1.0);
+  double* pa = a.data();
+  for (auto _ : state) {
+    if (threads == 0) {
+      for (long long i = 0; i < n; ++i) pa[i] += 1e-9;
+    } else {
+#pragma omp parallel for schedule(static) num_threads(threads)
+      for (long long i = 0; i < n; ++i) pa[i] += 1e-9;
+    }
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ParallelRegion)->Args({10000, 0})->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMicrosecond);
+
+void BM_Barrier(benchmark::State& state) {
+  const auto threads = static_cast<int>(state.range(0));
+  const long long barriers = 20000;
+  for (auto _ : state) {
+#pragma omp parallel num_threads(threads)
+    for (long long r = 0; r < barriers; ++r) {
+#pragma omp barrier
+    }
+  }
+  // seconds per barrier (printed with an SI prefix: 2.7u is 2.7 us)
+  state.counters["s_per_barrier"] =
+      benchmark::Counter(static_cast<double>(barriers) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Barrier)->Arg(2)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
