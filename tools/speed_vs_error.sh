@@ -5,9 +5,9 @@
 #     n_c in {10, 20, 50, 200}, N in {500, 1000, 5000, 10^4}, strain in {5, 10}, skin in {0.1, 0.4}
 #     (one lever at a time)
 #   (I, K) = (0.01, 1e-3): reference n_c = 100, N = 2000, 10 strain units, 2 seeds; n_c in
-#     {10, 20, 50}, N = 1000, strain 5
+#     {10, 20, 50}, N = 1000, strain 5, and N = 10^4 over 5 strain units
 #   (I, K) = (0.1, 1e-5): reference n_c = 100, N = 1000, 10 strain units, 2 seeds; n_c in {10, 20, 50}
-# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 25 minutes on 2 cores.
+# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 30 minutes on 2 cores.
 # Usage: tools/speed_vs_error.sh [DB=results/speed_vs_error.json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +33,7 @@ for sk in 0.1 0.4; do setting 0.1 1e-3 2000 20 50 "$sk" "$s4"; done
 setting 0.01 1e-3 2000 10 100 0.2 "1, 2"  # reference
 for nc in 10 20 50; do setting 0.01 1e-3 2000 10 "$nc" 0.2 "1, 2"; done
 setting 0.01 1e-3 1000 10 50 0.2 "1, 2"
+setting 0.01 1e-3 10000 5 50 0.2 "1, 2"  # is the N = 2000 reference itself converged in N?
 setting 0.01 1e-3 2000 5 50 0.2 "1, 2"
 setting 0.1 1e-5 1000 10 100 0.2 "1, 2"  # reference
 for nc in 10 20 50; do setting 0.1 1e-5 1000 10 "$nc" 0.2 "1, 2"; done
