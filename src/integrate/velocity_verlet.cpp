@@ -28,7 +28,6 @@ double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdward
                    DisplacementSinceBuild& moved, std::size_t lo, std::size_t hi) {
   const double gd = old_box.shear_rate();
   const double y_mid = 0.5 * old_box.ly();
-  const double lx = box.lx(), ly = box.ly();
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   const double* __restrict vx = p.vx.data();
@@ -50,10 +49,7 @@ double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdward
     const double yn = (y[i] + dt * vy[i]) * scale.sy;
     x[i] = xn;
     y[i] = yn;
-    // non-short-circuit tests (a NaN fails all four and counts as outside)
-    const int inside = static_cast<int>(xn >= 0.0) & static_cast<int>(xn < lx) & static_cast<int>(yn >= 0.0) &
-                       static_cast<int>(yn < ly);
-    left |= inside ^ 1;
+    left |= static_cast<int>(!box.contains(xn, yn));
   }
   if (left)
     for (std::size_t i = lo; i < hi; ++i) box.wrap(p.x[i], p.y[i], p.vx[i]);  // a no-op inside the cell

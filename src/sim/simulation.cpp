@@ -289,7 +289,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   const long long grain_chunks = static_cast<long long>(chunk_count(n, kGrainChunk));
   partials8_.assign(static_cast<std::size_t>(pair_chunks), {});
   partials3_.assign(second_kick ? static_cast<std::size_t>(grain_chunks) : 0, {});
-  const double h = 0.5 * dt_, gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
+  const double half_dt = 0.5 * dt_, gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
   SecondKickTimes times;
   using clock = std::chrono::steady_clock;
 #pragma omp parallel num_threads(params_.threads)
@@ -307,7 +307,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       gather_range(b.lo, b.hi);
       if (!second_kick) continue;
       const auto t0 = timed ? clock::now() : clock::time_point{};
-      kick_range(p_, h, b.lo, b.hi);
+      kick_range(p_, half_dt, b.lo, b.hi);
       const auto t1 = timed ? clock::now() : clock::time_point{};
       partials3_[static_cast<std::size_t>(c)] = kinetic_sums(p_, gd, y_mid, b.lo, b.hi);
       if (timed) {

@@ -95,3 +95,20 @@ TEST(LeesEdwardsBox, ImageVelocityCarriesTheJump) {
   EXPECT_DOUBLE_EQ(box.image_vx(1.0, 1), 4.0);
   EXPECT_DOUBLE_EQ(box.image_vx(1.0, -1), -2.0);
 }
+
+TEST(LeesEdwardsBox, ContainsExactlyWhereWrapChangesNothing) {
+  LeesEdwardsBox box(10.0, 8.0, 0.3);
+  box.set_shift(2.5);
+  const double xs[] = {-1e-12, 0.0, 3.0, std::nextafter(10.0, 0.0), 10.0, 12.0};
+  const double ys[] = {-1e-12, 0.0, 4.0, std::nextafter(8.0, 0.0), 8.0, 9.0};
+  for (double x0 : xs)
+    for (double y0 : ys) {
+      double x = x0, y = y0, vx = 1.0;
+      box.wrap(x, y, vx);
+      const bool unchanged = x == x0 && y == y0 && vx == 1.0;
+      EXPECT_EQ(box.contains(x0, y0), unchanged) << x0 << ", " << y0;
+    }
+  // a non-finite position is never inside (the drift then runs its wrap scan)
+  EXPECT_FALSE(box.contains(std::nan(""), 4.0));
+  EXPECT_FALSE(box.contains(3.0, std::nan("")));
+}

@@ -58,6 +58,13 @@ class LeesEdwardsBox {
   // Velocity of image k of a particle moving at vx: vx + k gammadot Ly.
   double image_vx(double vx, int k) const { return vx + k * velocity_jump(); }
 
+  // 0 <= x < Lx and 0 <= y < Ly: exactly where wrap() changes nothing. Written without
+  // short-circuits so that a loop over grains vectorises; a NaN coordinate is outside.
+  bool contains(double x, double y) const {
+    return static_cast<bool>(static_cast<int>(x >= 0.0) & static_cast<int>(x < lx_) & static_cast<int>(y >= 0.0) &
+                             static_cast<int>(y < ly_));
+  }
+
   // Bring a particle back into the cell. Crossing y changes x by the shift and vx by the
   // jump, so that the particle continues as its own image (positions and lab velocities).
   void wrap(double& x, double& y, double& vx) const {
