@@ -208,8 +208,8 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
           gxi[c] = xi[k];
         }
         alignas(64) double ofx[kForceBlock], ofy[kForceBlock], oft[kForceBlock];
-        alignas(64) double okn[kForceBlock], obear[kForceBlock], oslide[kForceBlock];
-#pragma omp simd
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, s6 = 0.0, s7 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7)
         for (std::size_t c = 0; c < m; ++c) {
           const double rdx = tdx[c0 + c], rdy = tdy[c0 + c];
           const double dist = std::sqrt(td2[c0 + c]);
@@ -227,26 +227,32 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
           // parting); affine stiffness k_n r_a^4 / r^2 of a loaded contact. A ternary, not
           // select(): GCC turned select(f_n > 0) into a branch, which stops vectorisation.
           const double bearing = f.fn > 0.0 ? 1.0 : 0.0;
-          obear[c] = bearing;
-          okn[c] = bearing * l.kn * (kin.inv_dist * kin.inv_dist);  // one division a pair
-          oslide[c] = f.sliding ? bearing : 0.0;
+          const double kn_r2 = bearing * l.kn * (kin.inv_dist * kin.inv_dist);  // one division a pair
+          // virial with the force on j (-F_i) and the branch vector r_j - r_i; summed in the
+          // vector lanes, in an order fixed by the block, not by the thread count
+          s0 -= ofx[c] * rdx;
+          s1 -= ofx[c] * rdy;
+          s2 -= ofy[c] * rdx;
+          s3 -= ofy[c] * rdy;
+          s4 += kn_r2 * (rdx * rdx) * (rdx * rdx);
+          s5 += kn_r2 * (rdy * rdy) * (rdy * rdy);
+          s6 += bearing;
+          s7 += f.sliding ? bearing : 0.0;
         }
+        acc[0] += s0;
+        acc[1] += s1;
+        acc[2] += s2;
+        acc[3] += s3;
+        acc[4] += s4;
+        acc[5] += s5;
+        acc[6] += s6;
+        acc[7] += s7;
         for (std::size_t c = 0; c < m; ++c) {
           const std::uint32_t k = touch[c0 + c];
           xi[k] = gxi[c];
           pfx[k] = ofx[c];
           pfy[k] = ofy[c];
           pft[k] = oft[c];
-          // virial with the force on j (-F_i) and the branch vector r_j - r_i
-          const double rdx = tdx[c0 + c], rdy = tdy[c0 + c];
-          acc[0] -= ofx[c] * rdx;
-          acc[1] -= ofx[c] * rdy;
-          acc[2] -= ofy[c] * rdx;
-          acc[3] -= ofy[c] * rdy;
-          acc[4] += okn[c] * rdx * rdx * rdx * rdx;
-          acc[5] += okn[c] * rdy * rdy * rdy * rdy;
-          acc[6] += obear[c];
-          acc[7] += oslide[c];
         }
       }
     };
@@ -292,14 +298,15 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   const double half_dt = 0.5 * dt_, gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
   SecondKickTimes times;
   using clock = std::chrono::steady_clock;
+  pair_claims_.reset(static_cast<std::size_t>(pair_chunks), params_.threads);
 #pragma omp parallel num_threads(params_.threads)
   {
-#pragma omp for schedule(static)
-    for (long long c = 0; c < pair_chunks; ++c) {
-      const Block b = chunk_block(static_cast<std::size_t>(c), n_pairs, kPairChunk);
-      partials8_[static_cast<std::size_t>(c)] = pair_range(b.lo, b.hi);
-    }
-    // implicit barrier: every pair force is in its slot
+    pair_claims_.run([&](std::size_t c) {
+      const Block b = chunk_block(c, n_pairs, kPairChunk);
+      partials8_[c] = pair_range(b.lo, b.hi);
+    });
+#pragma omp barrier
+    // every pair force is in its slot
     const bool timed = omp_get_thread_num() == 0;  // the phase split is the first thread's
 #pragma omp for schedule(static)
     for (long long c = 0; c < grain_chunks; ++c) {

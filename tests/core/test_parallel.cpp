@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <vector>
 
 #include "grainflow/core/parallel.hpp"
@@ -53,4 +54,70 @@ TEST(Parallel, ChunkedSumAddsFixedChunksInOrder) {
   }
   EXPECT_EQ(one, expected);
   EXPECT_EQ(three, expected);
+}
+
+// Every chunk is run exactly once, whichever thread claims it: for teams the size of the
+// split, smaller than it (a block with no owner is taken by the others), and larger.
+TEST(Parallel, ChunkClaimsRunEveryChunkExactlyOnce) {
+  ChunkClaims claims;
+  for (int blocks : {1, 2, 3, 5}) {
+    for (int team : {1, 2, 3}) {
+      for (std::size_t chunks : {0u, 1u, 4u, 37u}) {
+        std::vector<int> runs(chunks, 0);
+        claims.reset(chunks, blocks);
+#pragma omp parallel num_threads(team)
+        claims.run([&](std::size_t c) {
+#pragma omp atomic
+          ++runs[c];
+        });
+        for (std::size_t c = 0; c < chunks; ++c)
+          ASSERT_EQ(runs[c], 1) << "chunk " << c << " of " << chunks << ", " << blocks << " blocks, team " << team;
+      }
+    }
+  }
+}
+
+// A thread held up on its first chunk has the rest of its block taken by the other: the first
+// thread waits there (up to 10 s) until the second has run a chunk of the first's block, which
+// it can only do after running the whole of its own.
+TEST(Parallel, ChunkClaimsLetAnIdleThreadTakeFromASlowOne) {
+  const std::size_t chunks = 37;
+  const Block first = static_block(chunks, 0, 2);
+  std::vector<int> by(chunks, -1);
+  std::atomic<bool> stolen{false};
+  ChunkClaims claims;
+  claims.reset(chunks, 2);
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+    const int me = omp_get_thread_num();
+#pragma omp single
+    team = omp_get_num_threads();
+    bool held = false;
+    claims.run([&](std::size_t c) {
+      by[c] = me;
+      if (me == 1 && c < first.hi) stolen = true;
+      if (me == 0 && !held && team == 2) {
+        held = true;
+        const double until = omp_get_wtime() + 10.0;
+        while (!stolen && omp_get_wtime() < until) {
+        }
+      }
+    });
+  }
+  if (team != 2) GTEST_SKIP() << "the OpenMP runtime gave one thread";
+  EXPECT_TRUE(stolen) << "the idle thread took nothing from the slow thread's block";
+  for (std::size_t c = first.hi; c < chunks; ++c) EXPECT_EQ(by[c], 1) << "chunk " << c;
+}
+
+// The claims start from the static split: one thread runs the chunks in order.
+TEST(Parallel, ChunkClaimsOnOneThreadRunInOrder) {
+  ChunkClaims claims;
+  claims.reset(9, 3);
+  std::vector<std::size_t> order;
+#pragma omp parallel num_threads(1)
+  claims.run([&](std::size_t c) { order.push_back(c); });
+  std::vector<std::size_t> expected(9);
+  for (std::size_t c = 0; c < 9; ++c) expected[c] = c;
+  EXPECT_EQ(order, expected);
 }

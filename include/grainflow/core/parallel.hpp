@@ -4,7 +4,9 @@
 // bitwise identical on 1, 2 or more threads.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace grainflow {
@@ -38,10 +40,54 @@ std::array<double, M> sum_in_order(const std::vector<std::array<double, M>>& par
   return total;
 }
 
+// Block t of [0, n) split into `threads` contiguous blocks as schedule(static) splits it.
+Block static_block(std::size_t n, std::size_t t, std::size_t threads);
+
 // Inside a parallel region: the calling thread's contiguous block of [0, n) (a static
 // schedule). Loops that split [0, n) this way give each thread the same elements, so one may
 // follow another without a barrier when element i depends only on element i.
 Block this_thread_block(std::size_t n);
+
+// Chunks [0, chunks) shared out inside a parallel region, each run exactly once: every thread
+// starts on its own contiguous block, in order (the grains it just moved are in its cache), and
+// a thread that runs out takes the next chunks of the other blocks. On this VM two threads'
+// halves of the pair loop differ by 10-15% a step, at random (one vCPU is briefly slower), and
+// a static schedule made the other wait at the barrier that long. Results must be kept per
+// chunk, not per thread, so that they do not depend on which thread ran a chunk.
+class ChunkClaims {
+ public:
+  ChunkClaims() = default;
+  // the cursors are scratch for one loop: a copy starts empty
+  ChunkClaims(const ChunkClaims&) {}
+  ChunkClaims& operator=(const ChunkClaims&) { return *this; }
+  // before the parallel region: `chunks` chunks in `threads` blocks (the static split)
+  void reset(std::size_t chunks, int threads);
+  // inside the region, on every thread of the team: body(c) for the chunks this thread claims;
+  // no barrier at the end
+  template <class Body>
+  void run(Body&& body);
+
+ private:
+  struct alignas(64) Cursor {  // one cache line each: the owner's claims do not bounce
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
+  std::unique_ptr<Cursor[]> cursors_;
+  std::size_t blocks_ = 0, capacity_ = 0;
+  static std::size_t thread_number();
+};
+
+template <class Body>
+void ChunkClaims::run(Body&& body) {
+  const std::size_t first = thread_number();
+  for (std::size_t s = 0; s < blocks_; ++s) {
+    Cursor& cur = cursors_[(first + s) % blocks_];
+    // relaxed: a claim orders nothing; the chunks' results are published by the barrier after
+    for (std::size_t c = cur.next.fetch_add(1, std::memory_order_relaxed); c < cur.end;
+         c = cur.next.fetch_add(1, std::memory_order_relaxed))
+      body(c);
+  }
+}
 
 // Sum over [0, n) on `threads` threads of range_body(lo, hi) -> std::array<double, M>, the
 // sum over one chunk [lo, hi) of `chunk` elements, the chunks added in order: deterministic.

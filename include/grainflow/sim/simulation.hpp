@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grainflow/contact/contact_law.hpp"
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/geometry/lees_edwards_box.hpp"
 #include "grainflow/integrate/pressure_control.hpp"
 #include "grainflow/integrate/velocity_verlet.hpp"
@@ -141,6 +142,7 @@ class Simulation {
   // per-pair workspace, in list order
   std::vector<double> pair_gamma_, pair_fx_, pair_fy_, pair_ft_;
   std::vector<std::array<double, 8>> partials8_;
+  ChunkClaims pair_claims_;
   mutable std::vector<std::array<double, 3>> partials3_;
   ForceSummary summary_;
   Stress kinetic_;  // kinetic stress at the end of the last step
