@@ -23,8 +23,10 @@ case $kind in
     BUILD_DIR=build-tsan CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=thread" \
       tools/setup.sh
     export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
-    # the multi-threaded tests: determinism, elastic gas, neighbour list, sorting, the sweep scheduler and database
-    ctest --test-dir build-tsan --output-on-failure -R "ThreadDeterminism|ElasticGas|VerletList|GrainSorting|Scheduler|ResultsDatabase"
+    # (the other Parallel tests grow the team to 7 threads, and TSan then reports races inside
+    # libomp's own mutex set-up, not in grainflow)
+    # the multi-threaded tests: the chunk claims, determinism, elastic gas, neighbour list, sorting, the sweep scheduler and database
+    ctest --test-dir build-tsan --output-on-failure -R "Parallel.ChunkClaims|ThreadDeterminism|ElasticGas|VerletList|GrainSorting|Scheduler|ResultsDatabase"
     ;;
   *) echo "usage: tools/sanitize.sh [address|thread]" >&2; exit 2 ;;
 esac

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "grainflow/contact/contact_force.hpp"
 #include "grainflow/core/input_error.hpp"
@@ -138,6 +139,14 @@ void Simulation::update_pair_constants() {
   pair_fx_.assign(n_pairs, 0.0);
   pair_fy_.assign(n_pairs, 0.0);
   pair_ft_.assign(n_pairs, 0.0);
+  // the slots are zero; a spring carried over from the old list is the only state to clear
+  pair_live_.resize(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k) pair_live_[k] = history_.xi[k] != 0.0 ? 1 : 0;
+}
+
+void Simulation::set_history(ContactHistory h) {
+  history_ = std::move(h);
+  std::fill(pair_live_.begin(), pair_live_.end(), std::uint8_t{1});  // any spring may be set
 }
 
 Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool second_kick) {
@@ -151,6 +160,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   const double* gamma = pair_gamma_.data();
   double* xi = history_.xi.data();
   double *pfx = pair_fx_.data(), *pfy = pair_fy_.data(), *pft = pair_ft_.data();
+  std::uint8_t* live = pair_live_.data();
 
   // Pair loop, in two passes over each chunk of the list (docs/performance.md):
   // 1. every listed pair: minimum image and contact test; an apart pair gets zero force and
@@ -175,8 +185,15 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       const double dist2 = r.dx * r.dx + r.dy * r.dy;
       const double reach = rad[i] + rad[j];
       const bool touching = dist2 < reach * reach;
-      pfx[k] = pfy[k] = pft[k] = 0.0;
-      xi[k] = select(touching, xi[k], 0.0);  // apart: the spring is forgotten
+      // apart: zero force and the spring forgotten. Only a pair that touched at the last
+      // evaluation has anything to clear; that is rare, so this branch is predicted, where
+      // clearing every apart pair cost four stores a pair.
+      const unsigned stale = live[k] & (static_cast<unsigned>(touching) ^ 1u);  // no short-circuit
+      if (__builtin_expect(stale != 0, 0)) {
+        pfx[k] = pfy[k] = pft[k] = 0.0;
+        xi[k] = 0.0;
+        live[k] = 0;
+      }
       touch[nt] = static_cast<std::uint32_t>(k);
       tdx[nt] = r.dx;
       tdy[nt] = r.dy;
@@ -250,6 +267,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
         for (std::size_t c = 0; c < m; ++c) {
           const std::uint32_t k = touch[c0 + c];
           xi[k] = gxi[c];
+          live[k] = 1;
           pfx[k] = ofx[c];
           pfy[k] = ofy[c];
           pft[k] = oft[c];

@@ -118,7 +118,7 @@ void restore_history(Simulation& sim, const SavedState& s) {
     throw InputError("state", e.what());
   }
   saved.history.carry_over(saved.rows, saved.cols, sim.pairs().row_start, sim.pairs().partner);
-  sim.history_mut() = saved.history;
+  sim.set_history(std::move(saved.history));
 }
 
 namespace {

@@ -83,3 +83,53 @@ TEST(BinaryCollision, ElasticCollisionReturnsTheApproachSpeed) {
   const Outcome o = collide(0.5, 0.45, 1.0, 50.0);
   EXPECT_NEAR(o.restitution, 1.0, 1e-3);
 }
+
+// An oblique, elastic, frictional collision: once the grains part, still within each other's
+// list entry, the pair's force slots, its tangential spring and both grains' forces are zero
+// on the very first evaluation after (the pair loop clears only pairs that touched before).
+// Elastic, because then the last touching evaluation leaves a non-zero force and spring: with
+// damping the clipped force has already fallen to zero and there would be nothing to clear.
+TEST(BinaryCollision, APartedPairHasNoForceAndNoSpringLeft) {
+  Particles p;
+  p.resize(2);
+  p.set_disk(0, 0.5, 1.0);
+  p.set_disk(1, 0.45, 1.0);
+  p.x = {8.0, 8.0 + 0.95 + 1e-3};
+  p.y = {10.0, 10.3};  // off-centre: the contact slides and sticks, the spring is stretched
+  p.vx = {0.5, -0.3};
+  p.omega = {2.0, 0.0};
+  SimParams sp;
+  sp.contact.softness = 1e-3;
+  sp.contact.restitution = 1.0;
+  sp.contact.friction = 0.5;
+  sp.steps_per_collision = 50.0;
+  sp.control = CellControl::Fixed;
+  sp.sort_every_builds = 0;
+  Simulation sim(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+  bool touched = false, spring_set = false, last_loaded = false;
+  for (int s = 0; s < 100000; ++s) {
+    sim.step();
+    ASSERT_EQ(sim.pairs().pair_count(), 1u);  // the pair stays in the list throughout
+    if (sim.forces().contacts > 0.0) {
+      touched = true;
+      spring_set = spring_set || sim.history().xi[0] != 0.0;
+      last_loaded = sim.pair_fx()[0] != 0.0 && sim.history().xi[0] != 0.0;
+      continue;
+    }
+    if (!touched) continue;
+    const double dx = sim.particles().x[1] - sim.particles().x[0], dy = sim.particles().y[1] - sim.particles().y[0];
+    if (std::hypot(dx, dy) <= 0.95) continue;  // an overlap with zero clipped force: not parted yet
+    EXPECT_TRUE(spring_set) << "the collision never loaded the tangential spring";
+    EXPECT_TRUE(last_loaded) << "the last touching evaluation left nothing to clear";
+    EXPECT_EQ(sim.pair_fx()[0], 0.0);
+    EXPECT_EQ(sim.pair_fy()[0], 0.0);
+    EXPECT_EQ(sim.history().xi[0], 0.0);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(sim.particles().fx[i], 0.0);
+      EXPECT_EQ(sim.particles().fy[i], 0.0);
+      EXPECT_EQ(sim.particles().torque[i], 0.0);
+    }
+    return;
+  }
+  FAIL() << "the grains never parted";
+}

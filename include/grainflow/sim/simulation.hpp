@@ -81,7 +81,8 @@ class Simulation {
   const LeesEdwardsBox& box() const { return box_; }
   const VerletList& pairs() const { return list_; }
   const ContactHistory& history() const { return history_; }
-  ContactHistory& history_mut() { return history_; }
+  // replace the springs (keyed to the present list), e.g. from a saved state
+  void set_history(ContactHistory h);
 
   // contact part, stiffness and counts from the last force evaluation
   const ForceSummary& forces() const { return summary_; }
@@ -141,6 +142,9 @@ class Simulation {
 
   // per-pair workspace, in list order
   std::vector<double> pair_gamma_, pair_fx_, pair_fy_, pair_ft_;
+  // 1 where a pair's force slots or spring may be non-zero (it touched at the last evaluation,
+  // or its spring was carried over): only those need clearing when the pair is apart
+  std::vector<std::uint8_t> pair_live_;
   std::vector<std::array<double, 8>> partials8_;
   ChunkClaims pair_claims_;
   mutable std::vector<std::array<double, 3>> partials3_;
