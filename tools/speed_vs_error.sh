@@ -6,8 +6,9 @@
 #     (one lever at a time)
 #   (I, K) = (0.01, 1e-3): reference n_c = 100, N = 2000, 10 strain units, 2 seeds; n_c in
 #     {10, 20, 50}, N = 1000, strain 5, and N = 10^4 over 5 strain units
-#   (I, K) = (0.1, 1e-5): reference n_c = 100, N = 1000, 10 strain units, 2 seeds; n_c in {10, 20, 50}
-# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 30 minutes on 2 cores.
+#   (I, K) = (0.1, 1e-5): reference n_c = 100, N = 1000, 10 strain units, 6 seeds; n_c in {10, 20, 50}
+#   (I, K) = (1e-3, 1e-3): reference n_c = 100, N = 1000, 5 strain units, 2 seeds; n_c = 20
+# Then tools/speed_vs_error.py draws the table and the Pareto plot. About 45 minutes on 2 cores.
 # Usage: tools/speed_vs_error.sh [DB=results/speed_vs_error.json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +36,9 @@ for nc in 10 20 50; do setting 0.01 1e-3 2000 10 "$nc" 0.2 "1, 2"; done
 setting 0.01 1e-3 1000 10 50 0.2 "1, 2"
 setting 0.01 1e-3 10000 5 50 0.2 "1, 2"  # is the N = 2000 reference itself converged in N?
 setting 0.01 1e-3 2000 5 50 0.2 "1, 2"
-setting 0.1 1e-5 1000 10 100 0.2 "1, 2"  # reference
-for nc in 10 20 50; do setting 0.1 1e-5 1000 10 "$nc" 0.2 "1, 2"; done
+s6="1, 2, 3, 4, 5, 6"  # six seeds at K = 1e-5: two left n_c = 20 undecided (docs/speed-vs-error.md)
+setting 0.1 1e-5 1000 10 100 0.2 "$s6"  # reference
+for nc in 10 20 50; do setting 0.1 1e-5 1000 10 "$nc" 0.2 "$s6"; done
+setting 0.001 1e-3 1000 5 100 0.2 "1, 2"  # reference at the grid's lowest I (N = 1000: 1.2e10 particle-steps a run)
+setting 0.001 1e-3 1000 5 20 0.2 "1, 2"  # the grids' n_c there
 /usr/bin/python3 tools/speed_vs_error.py "$db"

@@ -177,7 +177,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     const double h = dt;
     alignas(64) std::uint32_t touch[kPairChunk];
     alignas(64) double tdx[kPairChunk], tdy[kPairChunk], td2[kPairChunk];
-    alignas(64) int timage[kPairChunk];
+    alignas(64) double timage[kPairChunk];
     std::size_t nt = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];

@@ -17,7 +17,7 @@ ImageDisplacement brute_force_image(const LeesEdwardsBox& b, double dx, double d
       const double ex = dx + k * b.shift() + m * b.lx(), ey = dy + k * b.ly();
       if (ex * ex + ey * ey < best2) {
         best2 = ex * ex + ey * ey;
-        best = {ex, ey, k};
+        best = {ex, ey, static_cast<double>(k)};
       }
     }
   return best;

@@ -9,7 +9,8 @@ namespace grainflow {
 
 struct ImageDisplacement {
   double dx, dy;  // minimum-image vector r_j - r_i [d]
-  int k;          // image of j used: j is taken at (x_j + k shift, y_j + k Ly)
+  double k;       // image of j used: j is taken at (x_j + k shift, y_j + k Ly); an integer,
+                  // kept as a double: the pair loop stores it without a conversion
 };
 
 class LeesEdwardsBox {
@@ -51,12 +52,11 @@ class LeesEdwardsBox {
     dy += kd * ly_;
     dx += kd * shift_;
     dx -= lx_ * std::nearbyint(dx * inv_lx_);
-    const int k = static_cast<int>(kd);
-    return {dx, dy, k};
+    return {dx, dy, kd};
   }
 
   // Velocity of image k of a particle moving at vx: vx + k gammadot Ly.
-  double image_vx(double vx, int k) const { return vx + k * velocity_jump(); }
+  double image_vx(double vx, double k) const { return vx + k * velocity_jump(); }
 
   // 0 <= x < Lx and 0 <= y < Ly: exactly where wrap() changes nothing. Written without
   // short-circuits so that a loop over grains vectorises; a NaN coordinate is outside.
