@@ -2,7 +2,8 @@
 """Speed against error from a database written by tools/speed_vs_error.sh.
 
 Records are grouped by setting (I, K, N, strain, n_c, skin); the seeds of a setting are
-averaged (standard error of the mean from the records' block errors). Each setting is
+averaged (standard error of the mean from the records' block errors, or from the seeds'
+scatter where there are three or more seeds and it is larger). Each setting is
 compared with its state point's reference (n_c = 100): the relative deviation of F, dv_over_gd,
 A, Psi_gd, mu_eff and phi, and that deviation in combined standard errors (z). The cost is
 the thread-seconds of all its seeds. Writes a Markdown table to standard output and
@@ -34,9 +35,45 @@ def settings(db):
             vals = [v for v in vals if v["value"] is not None]
             m = sum(v["value"] for v in vals) / len(vals)
             se = math.sqrt(sum((v["stderr"] or 0.0) ** 2 for v in vals)) / len(vals)
+            if len(vals) >= 3:
+                # the seeds' own scatter, where there are enough of them: over the settings with
+                # 4-6 seeds it exceeds the runs' block-averaging errors by 1.2-1.75x on F, dv, A
+                # and phi (docs/speed-vs-error.md), so the larger of the two is used
+                sd = math.sqrt(sum((v["value"] - m) ** 2 for v in vals) / (len(vals) - 1))
+                se = max(se, sd / math.sqrt(len(vals)))
             s[o] = (m, se)
         out[key] = s
     return out
+
+
+def print_error_check(db):
+    """Are the runs' error bars right? Over the settings with 4 or more seeds, the seeds'
+    scatter (sample variance) against the mean squared reported standard error, pooled over
+    settings weighted by degrees of freedom: 1 if the error bars are right."""
+    groups = {}
+    for rec in db["records"].values():
+        if rec.get("status") == "completed":
+            p = rec["parameters"]
+            groups.setdefault((p["I"], p["K"], p["N"], p["strain"], p["nc"], p["skin"]), []).append(rec)
+    groups = {k: g for k, g in groups.items() if len(g) >= 4}
+    if not groups:
+        return
+    print(f"\nError-bar check over {len(groups)} settings with 4 or more seeds: seed scatter / reported "
+          "standard error (1 = right; the ratio's own uncertainty is about 1/sqrt(2 dof))\n")
+    print("| observable | ratio | degrees of freedom |")
+    print("|---|---|---|")
+    for o in OBS:
+        acc, dof = 0.0, 0
+        for recs in groups.values():
+            v = [r["result"]["observables"][o]["value"] for r in recs]
+            e2 = [(r["result"]["observables"][o]["stderr"] or 0.0) ** 2 for r in recs]
+            m = sum(v) / len(v)
+            var = sum((x - m) ** 2 for x in v) / (len(v) - 1)
+            if sum(e2) > 0:
+                acc += var / (sum(e2) / len(e2)) * (len(v) - 1)
+                dof += len(v) - 1
+        if dof:
+            print(f"| {o} | {math.sqrt(acc / dof):.2f} | {dof} |")
 
 
 def main():
@@ -61,6 +98,7 @@ def main():
         worst = "-" if is_ref else f"{100 * max(devs.values()):.1f}%"
         print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]:g} | {key[4]:g} | {key[5]:g} | {s['seeds']} | "
               f"{s['cost_s']:.0f} | {s['particle_steps_per_thread_s']:.3g} | {cells} | {worst} |")
+    print_error_check(db)
     try:
         import matplotlib
         matplotlib.use("Agg")
