@@ -1,10 +1,13 @@
 #include "grainflow/neighbor/verlet_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/parallel.hpp"
 
 namespace grainflow {
 
@@ -31,18 +34,17 @@ inline bool in_reach(const Particles& p, const LeesEdwardsBox& box, std::size_t 
 
 }  // namespace
 
-void VerletList::finish_rows(std::size_t n, std::vector<std::vector<std::uint32_t>>& rows) {
+void VerletList::finish_rows(const std::vector<std::uint32_t>& count,
+                             const std::vector<std::vector<std::uint32_t>>& blocks) {
+  const std::size_t n = count.size();
   row_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::sort(rows[i].begin(), rows[i].end());
-    row_start[i + 1] = row_start[i] + static_cast<std::uint32_t>(rows[i].size());
-  }
+  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + count[i];
   partner.resize(row_start[n]);
   owner.resize(row_start[n]);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::copy(rows[i].begin(), rows[i].end(), partner.begin() + row_start[i]);
+  auto at = partner.begin();
+  for (const auto& b : blocks) at = std::copy(b.begin(), b.end(), at);
+  for (std::size_t i = 0; i < n; ++i)
     std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
-  }
   // transposed index by counting sort on the partner; pair order within a column ascends
   col_start.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++col_start[j + 1];
@@ -54,11 +56,16 @@ void VerletList::finish_rows(std::size_t n, std::vector<std::vector<std::uint32_
 
 void VerletList::build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin) {
   const std::size_t n = p.size();
-  std::vector<std::vector<std::uint32_t>> rows(n);
+  count_.assign(n, 0);
+  blocks_.resize(1);
+  blocks_[0].clear();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      if (in_reach(p, box, i, j, skin)) rows[i].push_back(static_cast<std::uint32_t>(j));
-  finish_rows(n, rows);
+      if (in_reach(p, box, i, j, skin)) {
+        blocks_[0].push_back(static_cast<std::uint32_t>(j));
+        ++count_[i];
+      }
+  finish_rows(count_, blocks_);
 }
 
 void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double skin, int threads) {
@@ -92,12 +99,9 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
     for (std::size_t i = 0; i < n; ++i) cell_members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // each particle scans 3 rows; a row across the y boundary is offset by the shift
-  std::vector<std::vector<std::uint32_t>> rows(n);
-  const long long nn = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (long long ii = 0; ii < nn; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  // the partners j > i in reach of particle i, appended to out: i scans 3 rows of bins; a row
+  // across the y boundary is offset by the shift
+  auto scan_partners = [&](std::size_t i, std::vector<std::uint32_t>& out) {
     const int cy = static_cast<int>(cell_of[i]) / nx;
     for (int dyc = -1; dyc <= 1; ++dyc) {
       int row = cy + dyc;
@@ -115,14 +119,36 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
       for (int c = c_lo; c <= c_hi; ++c) {
         const int col = ((c % nx) + nx) % nx;
         const std::size_t cell = static_cast<std::size_t>(row * nx + col);
+        // branch-free compaction (the tests are random: a branch on them mispredicted)
+        std::size_t at = out.size();
+        out.resize(at + (cell_start[cell + 1] - cell_start[cell]));
         for (std::uint32_t m = cell_start[cell]; m < cell_start[cell + 1]; ++m) {
           const std::uint32_t j = cell_members[m];
-          if (j > i && in_reach(p, box, i, j, skin)) rows[i].push_back(j);
+          out[at] = j;
+          at += static_cast<std::size_t>(static_cast<unsigned>(j > i) &
+                                         static_cast<unsigned>(in_reach(p, box, i, j, skin)));
         }
+        out.resize(at);
       }
     }
+  };
+  // Each thread appends the partners of its block of owners to its own vector, each row sorted,
+  // so the blocks laid end to end in thread order are the rows in owner order.
+  count_.assign(n, 0);
+  blocks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
+  for (auto& b : blocks_) b.clear();
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::uint32_t>& out = blocks_[static_cast<std::size_t>(omp_get_thread_num())];
+    const Block mine = this_thread_block(n);
+    for (std::size_t i = mine.lo; i < mine.hi; ++i) {
+      const std::size_t first = out.size();
+      scan_partners(i, out);
+      std::sort(out.begin() + static_cast<long>(first), out.end());
+      count_[i] = static_cast<std::uint32_t>(out.size() - first);
+    }
   }
-  finish_rows(n, rows);
+  finish_rows(count_, blocks_);
 }
 
 }  // namespace grainflow

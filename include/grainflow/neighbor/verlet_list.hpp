@@ -28,7 +28,13 @@ struct VerletList {
   void build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin);
 
  private:
-  void finish_rows(std::size_t n, std::vector<std::vector<std::uint32_t>>& rows);
+  // The compressed rows from count[i] partners of each owner i and the partners themselves, in
+  // blocks of consecutive owners (block b's owners all precede block b+1's; each row sorted).
+  void finish_rows(const std::vector<std::uint32_t>& count, const std::vector<std::vector<std::uint32_t>>& blocks);
+  // per-thread partners and per-owner counts, kept between builds: a build allocates nothing
+  // once they have grown (one vector a grain cost 10^4 allocations a build)
+  std::vector<std::vector<std::uint32_t>> blocks_;
+  std::vector<std::uint32_t> count_;
 };
 
 // Largest pair reach 2 r_max + skin, and the check that the cell is wide enough for it.
