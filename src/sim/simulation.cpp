@@ -20,16 +20,20 @@ namespace {
 
 // sum over grains [lo, hi) of m u_a u_b (xx, xy, yy), u the velocity relative to the mean flow
 std::array<double, 3> kinetic_sums(const Particles& p, double gd, double y_mid, std::size_t lo, std::size_t hi) {
-  std::array<double, 3> acc{};
+  const double *vx = p.vx.data(), *vy = p.vy.data(), *y = p.y.data(), *im = p.inv_mass.data();
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  // summed in the vector lanes, an order fixed by the chunk [lo, hi), not by the thread count
+  // (in list order, three chains of dependent adds made this 3% of the step)
+#pragma omp simd reduction(+ : sxx, sxy, syy)
   for (std::size_t i = lo; i < hi; ++i) {
-    const double m = 1.0 / p.inv_mass[i];
-    const double ux = p.vx[i] - gd * (p.y[i] - y_mid);  // velocity relative to the mean flow
-    const double uy = p.vy[i];
-    acc[0] += m * ux * ux;
-    acc[1] += m * ux * uy;
-    acc[2] += m * uy * uy;
+    const double m = 1.0 / im[i];
+    const double ux = vx[i] - gd * (y[i] - y_mid);  // velocity relative to the mean flow
+    const double uy = vy[i];
+    sxx += m * ux * ux;
+    sxy += m * ux * uy;
+    syy += m * uy * uy;
   }
-  return acc;
+  return {sxx, sxy, syy};
 }
 
 Stress kinetic_from_sums(const std::array<double, 3>& k, double area) {
