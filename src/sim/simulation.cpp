@@ -170,11 +170,12 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   // 1. every listed pair: minimum image and contact test; an apart pair gets zero force and
   //    forgets its spring; touching pairs are compacted, in list order, with their branch vector;
   // 2. touching pairs only (a third of the list): the contact force, vectorised.
-  // Both passes are branch-free (core/select.hpp, and blends in the vector loop): the contact
-  // and slip tests are random, and a mispredicted branch there flushed the pipeline and
-  // serialised the long sqrt-divide chains of successive pairs; without branches they overlap
-  // (1.8x faster at N = 10^4). Sums run in list order within fixed chunks: the result does not
-  // depend on the thread count.
+  // Neither pass branches on the contact or slip test (core/select.hpp, and blends in the
+  // vector loop): those tests are random, and a mispredicted branch there flushed the pipeline
+  // and serialised the long sqrt-divide chains of successive pairs; without branches they
+  // overlap (1.8x faster at N = 10^4). The one branch left, clearing a pair that has just
+  // parted, is rarely taken. Sums run in orders fixed by the chunks and blocks of the list: the
+  // result does not depend on the thread count.
   auto pair_range = [=](std::size_t lo, std::size_t hi) {
     const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
     const ContactLaw l = law;
