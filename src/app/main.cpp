@@ -35,6 +35,7 @@ struct RunFlags {
   ShearRunSpec spec;
   long long n = 10000;
   std::string out = "run.json";
+  std::string size_sampling = "quantiles";
   bool quiet = false;
 };
 
@@ -57,6 +58,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--polydispersity", s.polydispersity,
                  "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
       ->capture_default_str();
+  cmd.add_option("--size-sampling", f.size_sampling,
+                 "how the N diameters sample the uniform law: quantiles (the same sizes for every seed) or "
+                 "independent (i.i.d. draws)")
+      ->capture_default_str();
   cmd.add_option("--max-overlap", s.max_overlap,
                  "blow-up limit: an overlap above this fraction of the smaller diameter stops the run, in (0, 1]")
       ->capture_default_str();
@@ -73,6 +78,7 @@ void finish_spec(RunFlags& f) {
   if (f.n < 2 || f.n > 10000000)
     throw grainflow::InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(f.n) + ")");
   f.spec.n = static_cast<std::size_t>(f.n);
+  f.spec.size_sampling = grainflow::size_sampling_from_string(f.size_sampling, "--size-sampling");
   f.spec.validate();
 }
 
@@ -98,8 +104,9 @@ int run_command(RunFlags& f) {
         std::snprintf(buf, sizeof buf, " %s = n/a", k);
       else if (e["stderr"].is_null())
         std::snprintf(buf, sizeof buf, " %s = %.4g", k, e["value"].get<double>());
-      else
-        std::snprintf(buf, sizeof buf, " %s = %.4g +- %.2g", k, e["value"].get<double>(), e["stderr"].get<double>());
+      else  // an error the record calls approximate (too few independent samples) is marked so
+        std::snprintf(buf, sizeof buf, " %s = %.4g +- %.2g%s", k, e["value"].get<double>(), e["stderr"].get<double>(),
+                      e.value("reliable", true) ? "" : " (approx.)");
       line += buf;
     }
     std::fprintf(stderr, "grainflow: wrote %s:%s; %.3g particle-steps/s\n", f.out.c_str(), line.c_str(),

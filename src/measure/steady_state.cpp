@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "grainflow/measure/block_average.hpp"
+#include "grainflow/measure/mean_error.hpp"
 
 namespace grainflow {
 
@@ -34,8 +34,8 @@ HalfComparison compare_halves(const std::vector<double>& s, std::size_t start) {
   HalfComparison c;
   if (start >= s.size() || s.size() - start < 32) return c;  // too short to tell (16 per half)
   const std::size_t half = (s.size() - start) / 2;
-  const BlockEstimate a = block_average(std::vector<double>(s.begin() + start, s.begin() + start + half));
-  const BlockEstimate b = block_average(std::vector<double>(s.begin() + start + half, s.begin() + start + 2 * half));
+  const MeanError a = mean_error(std::vector<double>(s.begin() + start, s.begin() + start + half));
+  const MeanError b = mean_error(std::vector<double>(s.begin() + start + half, s.begin() + start + 2 * half));
   c.first = a.mean;
   c.second = b.mean;
   const double se = std::hypot(a.stderr_, b.stderr_);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "grainflow/measure/block_average.hpp"
 #include "grainflow/measure/exponential_tail.hpp"
+#include "grainflow/measure/mean_error.hpp"
 #include "grainflow/measure/steady_state.hpp"
 
 namespace grainflow {
@@ -45,6 +45,7 @@ FlowMeasurement::FlowMeasurement(const Simulation& sim, MeasurementPlan plan)
       gd_(sim.box().shear_rate()),
       P_(sim.params().pressure.target),
       dt_of_step_(sim.dt()),
+      response_strain_(sim.params().pressure.response_time * sim.box().shear_rate()),
       step0_(sim.steps()),
       strain0_(sim.strain()),
       psi_(sim.particles().size(), plan.psi_max_lag, plan.psi_origin_every, plan.psi_group_size),
@@ -159,12 +160,20 @@ std::size_t FlowMeasurement::first_psi_group(std::size_t first_sample) const {
 
 namespace {
 
+nlohmann::json error_json(const MeanError& e) {
+  return {{"value", e.mean},
+          {"stderr", e.stderr_},
+          {"n_eff", e.n_effective},
+          {"tau_int_samples", e.tau_int},
+          {"reliable", e.reliable}};
+}
+
 nlohmann::json estimate(const std::vector<double>& series, std::size_t first, double scale = 1.0) {
-  if (first >= series.size()) return {{"value", nullptr}, {"stderr", nullptr}, {"n_eff", 0}};
+  if (first >= series.size())
+    return {{"value", nullptr}, {"stderr", nullptr}, {"n_eff", 0}, {"tau_int_samples", nullptr}, {"reliable", false}};
   std::vector<double> v(series.begin() + static_cast<std::ptrdiff_t>(first), series.end());
   for (double& x : v) x *= scale;
-  const BlockEstimate b = block_average(v);
-  return {{"value", b.mean}, {"stderr", b.stderr_}, {"n_eff", b.n_effective}};
+  return error_json(mean_error(v));
 }
 
 double relative_error(const nlohmann::json& e) {
@@ -184,13 +193,37 @@ double FlowMeasurement::worst_relative_error(std::size_t first) const {
   return worst;
 }
 
+nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const {
+  nlohmann::json e = estimate(syy_, first);
+  if (first + 2 > syy_.size()) return e;
+  // The height control (docs/model.md section 6) integrates sigma_yy - P into ln L_y,
+  // d ln L_y / dt = (sigma_yy - P) / (P tau), so the mean of sigma_yy/P - 1 over a window T is
+  // (tau / T) [ln L_y(end) - ln L_y(start)]: it falls as 1/T, not as 1/sqrt(T), and an
+  // autocovariance sum (which tends to zero here) cannot give it. Its error is the spread of that
+  // difference, sqrt(2) sd(ln L_y) tau / T (docs/error-bars.md; exact while S dt << P tau).
+  std::vector<double> log_ly;
+  for (std::size_t k = first; k < ly_.size(); ++k) log_ly.push_back(std::log(ly_[k]));
+  const MeanError l = mean_error(log_ly);
+  double var = 0.0;
+  for (double v : log_ly) var += (v - l.mean) * (v - l.mean);
+  var /= static_cast<double>(log_ly.size() - 1);
+  const double span = strain_.back() - strain_[first];
+  e["stderr"] = std::sqrt(2.0 * var) * response_strain_ / span;
+  // ln L_y's own independent samples: how well its spread is known
+  e["n_eff"] = l.n_effective;
+  e["tau_int_samples"] = l.tau_int;
+  e["reliable"] = l.reliable;
+  e["method"] = "height-control identity";
+  return e;
+}
+
 nlohmann::json FlowMeasurement::results(std::size_t first) const {
   nlohmann::json out;
   nlohmann::json& o = out["observables"];
   o["mu_eff"] = estimate(mu_, first);
   o["phi"] = estimate(phi_, first);
   o["Z"] = estimate(z_, first);
-  o["sigma_yy_over_P"] = estimate(syy_, first);
+  o["sigma_yy_over_P"] = normal_stress_estimate(first);
   o["sigma_xx_over_P"] = estimate(sxx_, first);
   o["sliding_fraction"] = estimate(slide_, first);
   o["F"] = estimate(F_, first);
@@ -236,6 +269,7 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   o["beta"] = {{"value", tail.ok ? nlohmann::json(tail.beta) : nlohmann::json(nullptr)},
                {"stderr", std::isfinite(beta_se) ? nlohmann::json(beta_se) : nlohmann::json(nullptr)},
                {"n_eff", betas.size()},
+               {"reliable", false},  // 8 groups at most: the scatter of 8 values is known to about 25%
                {"fit", {{"x_min", 1.0}, {"bins", tail.bins}, {"fit_stderr", tail.beta_stderr}}}};
 
   // velocity persistence from the origin groups that start in the steady state
@@ -248,11 +282,13 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
     const PersistenceTime one = persistence_time(psi_.psi(g, g + 1), dt_psi, plan_.psi_window);
     if (one.converged && one.psi_time > 0.0) group_psi.push_back(one.psi_time * gd_);
   }
-  const BlockEstimate gb = block_average(group_psi);
+  const MeanError gb = mean_error(group_psi);
   const bool have_psi = pt.converged && pt.psi_time > 0.0;
   o["Psi_gd"] = {{"value", have_psi ? nlohmann::json(pt.psi_time * gd_) : nlohmann::json(nullptr)},
                  {"stderr", group_psi.size() >= 4 ? nlohmann::json(gb.stderr_) : nlohmann::json(nullptr)},
-                 {"n_eff", group_psi.size()}};
+                 {"n_eff", gb.n_effective},
+                 {"tau_int_samples", gb.tau_int},
+                 {"reliable", group_psi.size() >= 4 && gb.reliable}};
   std::vector<double> lag(psi.size());
   for (std::size_t k = 0; k < psi.size(); ++k) lag[k] = static_cast<double>(k) * dt_psi;
   nlohmann::json sens;
@@ -283,8 +319,21 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
                              {"vx", all.profile.mean_vx()},
                              {"slope_over_gd", all.profile.slope(ly_mean) / gd_},
                              {"max_deviation_over_gd_ly", all.profile.max_deviation(ly_mean) / (gd_ * ly_mean)}};
-  out["series"] = {{"strain", strain_}, {"sigma_yy_over_P", syy_}, {"phi", phi_}, {"mu_eff", mu_},
-                   {"F", F_},           {"dv_over_gd", dv_},       {"A", A_}};
+  // every per-sample series behind a reported error, so that an estimator can be checked offline
+  out["series"] = {{"strain", strain_},
+                   {"sigma_yy_over_P", syy_},
+                   {"sigma_xx_over_P", sxx_},
+                   {"phi", phi_},
+                   {"mu_eff", mu_},
+                   {"Z", z_},
+                   {"sliding_fraction", slide_},
+                   {"F", F_},
+                   {"F_abs", F_abs_},
+                   {"mean_abs_fy", mean_abs_fy_},
+                   {"dv_over_gd", dv_},
+                   {"A", A_},
+                   {"granular_temperature", T_},
+                   {"L_y", ly_}};
   return out;
 }
 

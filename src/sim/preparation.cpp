@@ -3,11 +3,41 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/random.hpp"
 
 namespace grainflow {
+
+const char* to_string(SizeSampling s) { return s == SizeSampling::Quantiles ? "quantiles" : "independent"; }
+
+SizeSampling size_sampling_from_string(const std::string& name, const std::string& field) {
+  if (name == "quantiles") return SizeSampling::Quantiles;
+  if (name == "independent") return SizeSampling::Independent;
+  throw InputError(field, "must be \"quantiles\" or \"independent\" (got \"" + name + "\")");
+}
+
+namespace {
+// the N diameters, in the order the grains are placed
+std::vector<double> diameters(const PackingSpec& spec, Random& rng) {
+  std::vector<double> d(spec.n);
+  const double span = spec.d_max - spec.d_min;
+  if (spec.sizes == SizeSampling::Independent) {
+    for (double& v : d) v = rng.uniform(spec.d_min, spec.d_max);
+    return d;
+  }
+  for (std::size_t k = 0; k < spec.n; ++k)
+    d[k] = spec.d_min + span * (static_cast<double>(k) + 0.5) / static_cast<double>(spec.n);
+  // Fisher-Yates with the run's stream: the placement order must not be sorted by size
+  for (std::size_t k = spec.n - 1; k > 0; --k) {
+    const auto j = static_cast<std::size_t>(rng.next_u64() % (k + 1));
+    std::swap(d[k], d[j]);
+  }
+  return d;
+}
+}  // namespace
 
 RandomGas random_gas(const PackingSpec& spec, double density) {
   if (spec.n < 2) throw InputError("N", "must be >= 2 (got " + std::to_string(spec.n) + ")");
@@ -19,8 +49,9 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
   Particles& p = gas.grains;
   p.resize(spec.n);
   double area = 0.0;
+  const std::vector<double> d = diameters(spec, rng);
   for (std::size_t i = 0; i < spec.n; ++i) {
-    const double r = 0.5 * rng.uniform(spec.d_min, spec.d_max);
+    const double r = 0.5 * d[i];
     p.set_disk(i, r, density);
     area += std::numbers::pi * r * r;
   }

@@ -45,7 +45,8 @@ std::string utc_now() {
 nlohmann::json packing_key(const ShearRunSpec& s) {
   const nlohmann::json all = run_parameters(s);
   nlohmann::json key;
-  for (const char* k : {"N", "K", "seed", "polydispersity", "restitution", "friction", "kt_over_kn", "nc", "skin"})
+  for (const char* k :
+       {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
   return key;
 }
@@ -145,6 +146,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
           {"friction", s.friction},
           {"kt_over_kn", s.kt_over_kn},
           {"polydispersity", s.polydispersity},
+          {"size_sampling", to_string(s.size_sampling)},
           {"pressure_response_strain", s.response_strain},
           {"target_error", s.target_error},
           {"min_strain", s.min_strain},
@@ -202,6 +204,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.seed = spec.seed;
     ps.d_min = 1.0 - spec.polydispersity;
     ps.d_max = 1.0 + spec.polydispersity;
+    ps.sizes = spec.size_sampling;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
     // elastic packing takes ~1/(1-e) times longer to come to rest (an elastic frictionless one
@@ -392,6 +395,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"friction", spec.friction},
                        {"kt_over_kn", spec.kt_over_kn},
                        {"polydispersity", spec.polydispersity},
+                       {"size_sampling", to_string(spec.size_sampling)},
                        {"pressure_response_strain", spec.response_strain},
                        {"samples_per_strain", spec.samples_per_strain},
                        {"P", P},
@@ -470,7 +474,12 @@ nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress) 
     }
     const double mean = sum / n;
     const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
-    o = {{"value", mean}, {"stderr", std::sqrt(var / n)}, {"n_eff", n}, {"block_stderr_of_mean", std::sqrt(block) / n}};
+    // the scatter of R values is known to 1/sqrt(2 (R - 1)): 25% at R = 8
+    o = {{"value", mean},
+         {"stderr", std::sqrt(var / n)},
+         {"n_eff", n},
+         {"reliable", n >= 8},
+         {"run_stderr_of_mean", std::sqrt(block) / n}};
     (void)first;
   }
   out["replicas"] = nlohmann::json::array();

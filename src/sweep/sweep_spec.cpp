@@ -28,6 +28,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "min_strain",
                                         "max_strain",
                                         "polydispersity",
+                                        "size_sampling",
                                         "max_overlap",
                                         "comment"};
 
@@ -97,6 +98,11 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   get("kt_over_kn", base.kt_over_kn);
   get("polydispersity", base.polydispersity);
   get("max_overlap", base.max_overlap);
+  if (run.contains("size_sampling")) {
+    if (!run["size_sampling"].is_string())
+      throw InputError("run.size_sampling", "must be \"quantiles\" or \"independent\" in " + source);
+    base.size_sampling = size_sampling_from_string(run["size_sampling"].get<std::string>(), "run.size_sampling");
+  }
   get("pressure_response_strain", base.response_strain);
   get("target_error", base.target_error);
   get("min_strain", base.min_strain);

@@ -72,6 +72,8 @@ msg=$("$bin" run --quiet --N 5 --out "$work/x.json" 2>&1 >/dev/null)
 expect "--N 5" 2 "at least 10 grains" $? "$msg"
 msg=$("$bin" run --quiet --polydispersity 0.95 --out "$work/x.json" 2>&1 >/dev/null)
 expect "--polydispersity 0.95" 2 "--polydispersity: must be in \[0, 0.9\]" $? "$msg"
+msg=$("$bin" run --quiet --size-sampling iid --out "$work/x.json" 2>&1 >/dev/null)
+expect "--size-sampling iid" 2 "--size-sampling: must be \"quantiles\" or \"independent\"" $? "$msg"
 [ ! -e "$work/x.json" ] || { say FAIL "refused input wrote a result"; fail=1; }
 
 [ "$fail" -eq 0 ] && echo "cli faults: all handled as documented"

@@ -10,7 +10,7 @@ namespace grainflow {
 std::size_t mser_truncation(const std::vector<double>& series);
 
 // Is the retained window [start, end) stationary? The means of its two halves compared with
-// their block-averaged errors, z = |m2 - m1| / sqrt(se1^2 + se2^2). MSER always returns a
+// their standard errors (mean_error.hpp), z = |m2 - m1| / sqrt(se1^2 + se2^2). MSER always returns a
 // window; a flow with no steady state (no dissipation, say) shows here as z far above 1.
 struct HalfComparison {
   double first = 0.0, second = 0.0;  // means of the two halves

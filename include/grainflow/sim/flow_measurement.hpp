@@ -65,6 +65,7 @@ class FlowMeasurement {
   void restore(const nlohmann::json& j);
 
  private:
+  nlohmann::json normal_stress_estimate(std::size_t first) const;
   struct Chunk {
     FineHistogram abs_fy, vy, ay;
     VelocityProfile profile;
@@ -75,6 +76,7 @@ class FlowMeasurement {
 
   MeasurementPlan plan_;
   double gd_, P_, dt_of_step_;
+  double response_strain_;  // of the height control [strain units]
   std::int64_t step0_, steps_seen_ = 0;
   double strain0_;
   // per force sample

@@ -2,16 +2,29 @@
 // Initial state: random non-overlapping disks (random sequential addition in a square cell),
 // compressed isotropically to the target pressure with the same contact law, at rest.
 #include <cstdint>
+#include <string>
 
 #include "grainflow/sim/health_check.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 namespace grainflow {
 
+// How the N diameters represent the uniform distribution on [d_min, d_max]:
+// - Quantiles: the N midpoint quantiles d_min + (k + 1/2)(d_max - d_min)/N, in a random order. Every
+//   seed then holds the same set of sizes, so the seed-to-seed scatter of an observable is the flow's
+//   own, not that of the realised size distribution (docs/model.md section 2, docs/error-bars.md).
+// - Independent: N independent uniform draws (the sample mean diameter scatters by
+//   (d_max - d_min)/sqrt(12 N) between seeds).
+enum class SizeSampling { Quantiles, Independent };
+const char* to_string(SizeSampling s);
+// "quantiles" or "independent"; anything else throws InputError naming `field`
+SizeSampling size_sampling_from_string(const std::string& name, const std::string& field);
+
 struct PackingSpec {
   std::size_t n = 10000;
   double d_min = 0.8, d_max = 1.2;  // diameters uniform in [d_min, d_max] [d]
-  double initial_fraction = 0.4;    // solid fraction of the random gas before compression
+  SizeSampling sizes = SizeSampling::Quantiles;
+  double initial_fraction = 0.4;  // solid fraction of the random gas before compression
   std::uint64_t seed = 1;
 };
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "grainflow/sim/preparation.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 namespace grainflow {
@@ -27,11 +28,12 @@ struct ShearRunSpec {
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;
-  double polydispersity = 0.2;       // diameters uniform in d (1 - w, 1 + w): the paper's d +- 20%
-  double response_strain = 1.0;      // pressure-control response time, in strain units
-  double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units
-  double target_error = 0.0;         // > 0: stop once F, dv, A and Psi have this relative error
-  double min_strain = 5.0;           // bounds of a run with a target error [strain units]
+  double polydispersity = 0.2;                           // diameters uniform in d (1 - w, 1 + w): the paper's d +- 20%
+  SizeSampling size_sampling = SizeSampling::Quantiles;  // how the N diameters sample that law
+  double response_strain = 1.0;                          // pressure-control response time, in strain units
+  double samples_per_strain = 20.0;                      // the paper: 300 samples over 15 strain units
+  double target_error = 0.0;                             // > 0: stop once F, dv, A and Psi have this relative error
+  double min_strain = 5.0;                               // bounds of a run with a target error [strain units]
   double max_strain = 100.0;
   int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
   std::size_t profile_bins = 10;

@@ -1,0 +1,210 @@
+#!/usr/bin/env python3
+"""Are grainflow's error bars right? (docs/error-bars.md)
+
+Reads the calibration databases (tools/error_calibration.sh writes them into one folder) and
+prints, per observable, the scatter of the seeds' values over the mean reported standard error:
+
+    ratio = sd_seeds(value) / sqrt(mean over seeds of stderr^2)
+
+which is 1 when the errors are right. Its own one-sigma uncertainty is about
+ratio / sqrt(2 (m - 1)) for m seeds (the sampling error of a standard deviation). Settings
+are pooled by their degrees of freedom. Then: how often the record calls an error approximate
+(`reliable: false`), the drift test's alarms and its halves' z values, and, for a database named
+`coverage.json`, how often each single-seed fit's 95% interval holds the value fitted on all seeds.
+
+    tools/error_calibration.py results/calibration [--grainflow build/grainflow] [--markdown F]
+"""
+import argparse
+import collections
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+from scipy.stats import chi2
+
+OBSERVABLES = ["F", "F_abs", "dv_over_gd", "A", "da_over_dgd2", "Psi_gd", "beta", "mu_eff", "phi", "Z",
+               "sigma_yy_over_P"]
+FIT_PARAMETERS = ["alpha", "n_aK", "n_aI", "c_v", "n_v", "c_Psi", "n_Psi", "beta"]
+
+
+def settings_of(db):
+    """completed records grouped by every parameter but the seed"""
+    groups = collections.defaultdict(list)
+    for rec in db["records"].values():
+        if rec.get("status") != "completed":
+            continue
+        p = dict(rec["parameters"])
+        p.pop("seed")
+        groups[json.dumps(p, sort_keys=True)].append(rec)
+    return groups
+
+
+def label(params):
+    return f"I={params['I']:g} K={params['K']:g} N={params['N']}"
+
+
+def ratio_of(records, name):
+    vals, errs, flagged = [], [], 0
+    for r in records:
+        o = r["result"]["observables"].get(name, {})
+        if o.get("value") is None or o.get("stderr") is None:
+            continue
+        vals.append(o["value"])
+        errs.append(o["stderr"])
+        flagged += 0 if o.get("reliable", True) else 1
+    m = len(vals)
+    if m < 3:
+        return None
+    mean = sum(vals) / m
+    sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (m - 1))
+    rms = math.sqrt(sum(e * e for e in errs) / m)
+    if rms == 0:
+        return None
+    return {"ratio": sd / rms, "dof": m - 1, "flagged": flagged, "seeds": m, "rel_err": rms / abs(mean) if mean else None}
+
+
+def fit(grainflow, records, workdir, tag):
+    db_path = os.path.join(workdir, f"{tag}.json")
+    out_path = os.path.join(workdir, f"{tag}-fit.json")
+    with open(db_path, "w") as f:
+        json.dump({"schema": "grainflow.db/1", "records": {str(k): r for k, r in enumerate(records)}}, f)
+    subprocess.run([grainflow, "fit", "--db", db_path, "--json", out_path], check=True, stdout=subprocess.DEVNULL)
+    with open(out_path) as f:
+        return json.load(f)
+
+
+def coverage(grainflow, db):
+    """each seed's fit against the fit of all seeds pooled: how often the 95% interval holds it"""
+    by_seed = collections.defaultdict(list)
+    for rec in db["records"].values():
+        if rec.get("status") == "completed":
+            by_seed[rec["parameters"]["seed"]].append(rec)
+    with tempfile.TemporaryDirectory() as work:
+        pooled = fit(grainflow, [r for rs in by_seed.values() for r in rs], work, "pooled")
+        singles = [fit(grainflow, rs, work, f"seed{s}") for s, rs in sorted(by_seed.items())]
+    out = {}
+    for p in FIT_PARAMETERS:
+        truth = pooled.get(p, {}).get("value")
+        if truth is None:
+            continue
+        hits = n = 0
+        widths = []
+        for s in singles:
+            e = s.get(p)
+            if not e or e.get("value") is None:
+                continue
+            n += 1
+            hits += e["ci95_low"] <= truth <= e["ci95_high"]
+            widths.append(e["ci95_high"] - e["ci95_low"])
+        if n:
+            out[p] = {"covered": hits, "fits": n, "pooled": truth, "median_width": sorted(widths)[len(widths) // 2]}
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("folder")
+    ap.add_argument("--grainflow", default="build/grainflow")
+    ap.add_argument("--markdown", help="also write the tables as markdown here")
+    a = ap.parse_args()
+    lines = []
+
+    def say(s=""):
+        print(s)
+        lines.append(s)
+
+    pooled = collections.defaultdict(lambda: [0.0, 0])
+    drift_runs = drift_alarms = 0
+    halves_z = []
+    per_setting = []
+    cov = None
+    for name in sorted(os.listdir(a.folder)):
+        if not name.endswith(".json") or name.endswith("-fit.json"):
+            continue
+        with open(os.path.join(a.folder, name)) as f:
+            db = json.load(f)
+        if db.get("schema") != "grainflow.db/1":
+            continue
+        if name == "coverage.json":
+            cov = coverage(a.grainflow, db)
+        for key, recs in settings_of(db).items():
+            params = json.loads(key)
+            row = {"setting": f"{label(params)} strain={params['strain']:g}", "seeds": len(recs), "ratios": {}}
+            for o in OBSERVABLES:
+                r = ratio_of(recs, o)
+                if r:
+                    row["ratios"][o] = r
+                    pooled[o][0] += r["dof"] * r["ratio"] ** 2
+                    pooled[o][1] += r["dof"]
+            per_setting.append(row)
+            for rec in recs:
+                d = rec["result"]["steady_state"]["drift"]
+                drift_runs += 1
+                drift_alarms += 0 if d["stationary"] else 1
+                halves_z += [h["z"] for h in d["halves"].values() if h["z"] is not None]
+
+    say("## Seed scatter / mean reported standard error, per setting (1 = right; +- one sigma)")
+    say()
+    say("| setting | seeds | " + " | ".join(OBSERVABLES) + " |")
+    say("|---|---|" + "---|" * len(OBSERVABLES))
+    for row in per_setting:
+        cells = []
+        for o in OBSERVABLES:
+            r = row["ratios"].get(o)
+            cells.append("" if r is None else f"{r['ratio']:.2f}" + ("*" if r["flagged"] else ""))
+        say(f"| {row['setting']} | {row['seeds']} | " + " | ".join(cells) + " |")
+    say()
+    say("`*`: at least one seed's record calls this error approximate (`reliable: false`).")
+    # with m seeds, (m - 1) ratio^2 is chi^2 with m - 1 degrees of freedom if the errors are right:
+    # how many cells a right estimator puts outside [0.6, 1.6] by chance alone
+    cells = [(o, row["setting"], r) for row in per_setting for o, r in row["ratios"].items()]
+    outside = [(o, st, r) for o, st, r in cells if not 0.6 <= r["ratio"] <= 1.6]
+    expected = sum(chi2.cdf(r["dof"] * 0.36, r["dof"]) + chi2.sf(r["dof"] * 2.56, r["dof"]) for _, _, r in cells)
+    say()
+    say(f"Cells outside [0.6, 1.6]: {len(outside)} of {len(cells)}; right errors would put {expected:.1f} there by "
+        f"chance (a standard deviation of 8 seeds is itself uncertain by 27%).")
+    for o, st, r in outside:
+        lo = chi2.cdf(r["dof"] * r["ratio"] ** 2, r["dof"])
+        say(f"- {st}, {o}: {r['ratio']:.2f} (chance of a ratio this far out: {2 * min(lo, 1 - lo):.3f})")
+    say()
+    say("## Pooled over all settings")
+    say()
+    say("| observable | ratio | +- | dof | in [0.8, 1.25] | settings outside [0.6, 1.6] |")
+    say("|---|---|---|---|---|---|")
+    for o in OBSERVABLES:
+        s, dof = pooled[o]
+        if not dof:
+            continue
+        r = math.sqrt(s / dof)
+        outside = [row["setting"] for row in per_setting
+                   if o in row["ratios"] and not 0.6 <= row["ratios"][o]["ratio"] <= 1.6]
+        say(f"| {o} | {r:.2f} | {r / math.sqrt(2 * dof):.2f} | {dof} | {'yes' if 0.8 <= r <= 1.25 else 'no'} | "
+            f"{', '.join(outside) if outside else 'none'} |")
+    say()
+    say("## Drift test on these stationary runs")
+    say()
+    zs = sorted(halves_z)
+    if zs:
+        frac = lambda t: sum(z >= t for z in zs) / len(zs)
+        say(f"{drift_runs} runs, {drift_alarms} flagged non-stationary ({100 * drift_alarms / drift_runs:.1f}%); "
+            f"{len(zs)} halves comparisons: median z {zs[len(zs) // 2]:.2f}, largest {zs[-1]:.2f}; "
+            f"fraction with z >= 3: {100 * frac(3):.1f}%, >= 4: {100 * frac(4):.1f}%")
+    if cov:
+        say()
+        say("## Coverage of the fit's 95% intervals (each seed's sweep fitted alone, against all seeds pooled)")
+        say()
+        say("| parameter | pooled value | single-seed intervals holding it | coverage | median width |")
+        say("|---|---|---|---|---|")
+        for p, c in cov.items():
+            say(f"| {p} | {c['pooled']:.4g} | {c['covered']} of {c['fits']} | {100 * c['covered'] / c['fits']:.0f}% | "
+                f"{c['median_width']:.3g} |")
+    if a.markdown:
+        with open(a.markdown, "w") as f:
+            f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
