@@ -30,8 +30,10 @@ double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdward
   const double y_mid = 0.5 * old_box.ly();
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
-  const double* __restrict vx = p.vx.data();
+  double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
+  // the mean flow's v_x at the rescaled height: + gammadot (sy - 1) (y - Ly/2)
+  const double flow_gain = scale.mean_flow ? gd * (scale.sy - 1.0) : 0.0;
   double* __restrict mdx = moved.dx.data();
   double* __restrict mdy = moved.dy.data();
   double max_d2 = 0.0;
@@ -46,7 +48,9 @@ double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdward
     const double d2 = mdx[i] * mdx[i] + mdy[i] * mdy[i];
     max_d2 = d2 > max_d2 ? d2 : max_d2;
     const double xn = (x[i] + dt * vx[i]) * scale.sx;
-    const double yn = (y[i] + dt * vy[i]) * scale.sy;
+    const double yd = y[i] + dt * vy[i];
+    const double yn = yd * scale.sy;
+    vx[i] += flow_gain * (yd - y_mid);
     x[i] = xn;
     y[i] = yn;
     left |= static_cast<int>(!box.contains(xn, yn));

@@ -418,7 +418,8 @@ void Simulation::step() {
 
   // 1. the cell: lengths from the pressure control (stress at t), shift from the shear
   const LeesEdwardsBox old_box = box_;
-  const CellRescale scale = cell_rescale();
+  CellRescale scale = cell_rescale();
+  scale.mean_flow = params_.mean_flow_follows_height;
   box_.advance_shift(dt_);
   box_.set_lengths(box_.lx() * scale.sx, box_.ly() * scale.sy);
   lap(pt.pressure);

@@ -39,11 +39,13 @@ TEST(VelocityVerlet, DriftWrapsExactlyTheGrainsThatLeaveAsTheReferenceDoes) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     double x = (before.x[i] + dt * before.vx[i]) * scale.sx;
     double y = (before.y[i] + dt * before.vy[i]) * scale.sy;
-    double vx = before.vx[i];
+    // the mean flow follows the rescale of y (CellRescale::mean_flow)
+    double vx =
+        before.vx[i] + old_box.shear_rate() * (scale.sy - 1.0) * (before.y[i] + dt * before.vy[i] - 0.5 * old_box.ly());
     box.wrap(x, y, vx);
     EXPECT_EQ(p.x[i], x) << "grain " << i;
     EXPECT_EQ(p.y[i], y) << "grain " << i;
-    EXPECT_EQ(p.vx[i], vx) << "grain " << i;
+    EXPECT_NEAR(p.vx[i], vx, 1e-13) << "grain " << i;  // the mean-flow gain may be fused or not
     EXPECT_GE(p.x[i], 0.0);
     EXPECT_LT(p.x[i], box.lx());
     EXPECT_GE(p.y[i], 0.0);
@@ -55,8 +57,44 @@ TEST(VelocityVerlet, DriftWrapsExactlyTheGrainsThatLeaveAsTheReferenceDoes) {
   }
   EXPECT_EQ(d2, max_d2);
   // the grains through the top and bottom took the shift and the velocity jump
-  EXPECT_DOUBLE_EQ(p.vx[1], before.vx[1] - box.velocity_jump());
-  EXPECT_DOUBLE_EQ(p.vx[2], before.vx[2] + box.velocity_jump());
+  EXPECT_NEAR(p.vx[1], before.vx[1] - box.velocity_jump(), 1e-3);
+  EXPECT_NEAR(p.vx[2], before.vx[2] + box.velocity_jump(), 1e-3);
+}
+
+// Issue 20: the height control rescales y and, with it, the Lees-Edwards jump gammadot Ly; the
+// grains' velocities must follow, or every change of Ly leaves a slip gammadot dLy across the
+// boundary y = 0 alone. A grain moving with the mean flow before the rescale moves with it
+// after, and any grain keeps its velocity relative to the mean flow, u = v - gammadot (y - Ly/2).
+TEST(VelocityVerlet, RescaleOfTheHeightKeepsTheVelocityRelativeToTheMeanFlow) {
+  const double gd = 0.5, dt = 1e-3, s = 1.0 + 1e-3;
+  const LeesEdwardsBox old_box(10.0, 8.0, gd);
+  LeesEdwardsBox box = old_box;
+  box.set_lengths(10.0, 8.0 * s);
+  for (bool mean_flow : {true, false}) {
+    Particles p;
+    p.resize(5);
+    const double y0[] = {0.5, 2.0, 4.0, 6.0, 7.5};
+    const double u0[] = {0.0, 0.1, -0.2, 0.0, 0.3};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.set_disk(i, 0.5, 1.0);
+      p.x[i] = 5.0;
+      p.y[i] = y0[i];
+      p.vx[i] = gd * (y0[i] - 0.5 * old_box.ly()) + u0[i];
+      p.vy[i] = 0.0;
+    }
+    DisplacementSinceBuild moved;
+    moved.reset(p.size());
+    CellRescale scale{1.0, s};
+    scale.mean_flow = mean_flow;
+    drift_range(p, old_box, box, scale, dt, moved, 0, p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double u = p.vx[i] - gd * (p.y[i] - 0.5 * box.ly());
+      if (mean_flow)
+        EXPECT_NEAR(u, u0[i], 1e-14) << "grain " << i;
+      else  // the old scheme: v_x unchanged, so u is off by -gammadot (s - 1)(y - Ly/2)
+        EXPECT_NEAR(u, u0[i] - gd * (s - 1.0) * (y0[i] - 0.5 * old_box.ly()), 1e-12) << "grain " << i;
+    }
+  }
 }
 
 TEST(VelocityVerlet, KickAndDriftOnThreeThreadsMatchesOneThread) {

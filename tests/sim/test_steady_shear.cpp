@@ -2,6 +2,9 @@
 // (no standing wave across the height) and a time-averaged sigma_yy equal to P.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "grainflow/sim/shear_run.hpp"
 
 using namespace grainflow;
@@ -32,3 +35,60 @@ void expect_steady_homogeneous_shear(const nlohmann::json& r) {
 TEST(SteadyShear, LinearProfileAndPressureAtI0p1) { expect_steady_homogeneous_shear(sheared(0.1, 10.0)); }
 
 TEST(SteadyShear, LinearProfileAndPressureAtI0p3) { expect_steady_homogeneous_shear(sheared(0.3, 20.0)); }
+
+// Issue 20. Moving every grain up by the same height is a symmetry of the Lees-Edwards dynamics
+// (with the wrap, a translation and a uniform boost): a copy of a sheared state moved up by
+// Ly/2 must follow the same trajectory, v_y and omega grain by grain, to rounding, while the
+// height control works. Before the fix the rescale of Ly changed the image velocity jump
+// without the grains' velocities: the copies parted by 2.3e-4 in v_y within 10 steps (2.0e-6
+// in one), and the cell boundary y = 0 became a special place, where a slip built up.
+TEST(SteadyShear, MovingTheFlowUpByHalfTheCellChangesNothingButWhereItIs) {
+  ShearRunSpec s;
+  s.inertial_number = 0.5;
+  s.n = 500;
+  s.seed = 5;
+  nlohmann::json prep;
+  auto sim = prepare_shear(s, prep);
+  sim->run_steps(static_cast<std::int64_t>(0.5 / (s.inertial_number * sim->dt())));
+  Simulation twin(sim->params(), sim->particles(), sim->box());
+  twin.restore_exact_state(sim->exact_state());
+  Particles& q = twin.particles_mut();
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    q.y[i] += 0.5 * twin.box().ly();
+    twin.box().wrap(q.x[i], q.y[i], q.vx[i]);
+  }
+  twin.refresh();
+  sim->refresh();
+  const double ly0 = sim->box().ly();
+  sim->run_steps(20);
+  twin.run_steps(20);
+  ASSERT_NE(sim->box().ly(), ly0);  // the height control moved the cell
+  EXPECT_NEAR(sim->box().ly(), twin.box().ly(), 1e-10 * sim->box().ly());
+  const Particles& a = sim->particles();
+  std::vector<double> vy(a.size()), om(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) vy[a.id[i]] = a.vy[i], om[a.id[i]] = a.omega[i];
+  double dvy = 0.0, dom = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    dvy = std::max(dvy, std::abs(q.vy[i] - vy[q.id[i]]));
+    dom = std::max(dom, std::abs(q.omega[i] - om[q.id[i]]));
+  }
+  EXPECT_LT(dvy, 1e-10);
+  EXPECT_LT(dom, 1e-10);
+}
+
+// Issue 20: at I = 0.5 the time-averaged profile had lost 11% of the imposed shear (slope 0.893
+// at N = 2000, seed 5, 20 strain units, a residual of +-2.8 gammadot d and a dilute layer,
+// phi 0.59 against 0.68, at y = 0); with the mean flow following the height it is linear.
+TEST(SteadyShear, ProfileSlopeWithinTwoPercentAtI0p5) {
+  ShearRunSpec s;
+  s.inertial_number = 0.5;
+  s.softness = 1e-3;
+  s.n = 2000;
+  s.strain = 20.0;
+  s.seed = 5;
+  s.threads = 2;
+  s.profile_bins = 50;
+  const nlohmann::json r = run_shear(s);
+  EXPECT_NEAR(r["velocity_profile"]["slope_over_gd"].get<double>(), 1.0, 0.02);
+  EXPECT_LT(r["velocity_profile"]["max_deviation_over_gd_ly"].get<double>(), 0.02);
+}

@@ -29,6 +29,10 @@ struct SimParams {
   double steps_per_collision = 50.0;  // n_c: dt = t_c(smallest pair) / n_c
   double skin = 0.2;                  // Verlet skin [d]
   CellControl control = CellControl::NormalStressY;
+  // the mean shear flow follows the height control's rescale of y (CellRescale::mean_flow);
+  // false: positions only, the scheme before issue 20 (its boundary slip: docs/model.md
+  // "Homogeneity"), kept for that comparison
+  bool mean_flow_follows_height = true;
   int sort_every_builds = 10;  // reorder grains along the cells every so many list builds (0: never)
   PressureControl pressure;    // target and response time
   int threads = 1;
