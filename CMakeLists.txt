@@ -73,3 +73,7 @@ if(GRAINFLOW_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The homogeneity diagnostic (docs/model.md "Homogeneity"): layer profiles of a sheared flow.
+add_executable(grainflow_homogeneity_probe tools/probe/homogeneity_probe.cpp)
+target_link_libraries(grainflow_homogeneity_probe PRIVATE grainflow_engine grainflow_warnings)

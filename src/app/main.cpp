@@ -578,6 +578,15 @@ int main(int argc, char** argv) {
   run->add_option("--replicas", run_flags.spec.replicas,
                   "independent seeds seed, seed+1, ... averaged; their scatter is the error, in [1, 1000]")
       ->capture_default_str();
+  // the flow's homogeneity and its diagnostics (docs/model.md "Homogeneity")
+  run->add_option("--profile-bins", run_flags.spec.profile_bins,
+                  "bins of y/Ly for the velocity profile and the layer stresses, in [2, 1000]")
+      ->capture_default_str();
+  run->add_option("--aspect", run_flags.spec.aspect, "cell aspect ratio Lx/Ly, in [0.1, 10]")->capture_default_str();
+  run->add_flag("--start-from-rest", run_flags.spec.start_from_rest,
+                "start the shear with the grains at rest instead of the affine profile (a diagnostic)");
+  run->add_flag("--positions-only-rescale", run_flags.spec.positions_only_rescale,
+                "the height control's old scheme: y rescaled, v_x not (slip at y = 0; a diagnostic)");
 
   RunFlags bench_flags;
   BenchFlags bench_opts;

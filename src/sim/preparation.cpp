@@ -24,24 +24,29 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
     p.set_disk(i, r, density);
     area += std::numbers::pi * r * r;
   }
-  const double side = std::sqrt(area / spec.initial_fraction);
-  gas.box = LeesEdwardsBox(side, side, 0.0);
+  if (!(spec.aspect >= 0.01 && spec.aspect <= 100.0)) throw InputError("aspect", "must be in [0.01, 100]");
+  // a cell of area sum(pi r^2) / initial_fraction with Lx / Ly = aspect
+  const double side_x = std::sqrt(area / spec.initial_fraction * spec.aspect);
+  const double side_y = std::sqrt(area / spec.initial_fraction / spec.aspect);
+  gas.box = LeesEdwardsBox(side_x, side_y, 0.0);
 
   // random sequential addition on a grid of bins one largest diameter wide
-  const int nb = std::max(1, static_cast<int>(std::floor(side / spec.d_max)));
-  const double w = side / nb;
-  std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(nb * nb));
-  auto bin_of = [&](double v) { return std::min(nb - 1, static_cast<int>(v / w)); };
+  const int nbx = std::max(1, static_cast<int>(std::floor(side_x / spec.d_max)));
+  const int nby = std::max(1, static_cast<int>(std::floor(side_y / spec.d_max)));
+  const double wx = side_x / nbx, wy = side_y / nby;
+  std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(nbx * nby));
+  auto bin_x = [&](double v) { return std::min(nbx - 1, static_cast<int>(v / wx)); };
+  auto bin_y = [&](double v) { return std::min(nby - 1, static_cast<int>(v / wy)); };
   for (std::size_t i = 0; i < spec.n; ++i) {
     bool placed = false;
     for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
-      const double x = rng.uniform() * side, y = rng.uniform() * side;
-      const int bx = bin_of(x), by = bin_of(y);
+      const double x = rng.uniform() * side_x, y = rng.uniform() * side_y;
+      const int bx = bin_x(x), by = bin_y(y);
       bool free = true;
       for (int oy = -1; oy <= 1 && free; ++oy)
         for (int ox = -1; ox <= 1 && free; ++ox) {
-          const int cx = (bx + ox + nb) % nb, cy = (by + oy + nb) % nb;
-          for (std::uint32_t j : bins[static_cast<std::size_t>(cy * nb + cx)]) {
+          const int cx = (bx + ox + nbx) % nbx, cy = (by + oy + nby) % nby;
+          for (std::uint32_t j : bins[static_cast<std::size_t>(cy * nbx + cx)]) {
             const ImageDisplacement r = gas.box.minimum_image(p.x[j] - x, p.y[j] - y);
             const double reach = p.radius[i] + p.radius[j];
             if (r.dx * r.dx + r.dy * r.dy < reach * reach) {
@@ -53,7 +58,7 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
       if (free) {
         p.x[i] = x;
         p.y[i] = y;
-        bins[static_cast<std::size_t>(by * nb + bx)].push_back(static_cast<std::uint32_t>(i));
+        bins[static_cast<std::size_t>(by * nbx + bx)].push_back(static_cast<std::uint32_t>(i));
         placed = true;
       }
     }
@@ -98,10 +103,10 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
   return rep;
 }
 
-void start_shear(Simulation& sim, double gd, double response_strain) {
+void start_shear(Simulation& sim, double gd, double response_strain, bool from_rest) {
   Particles& p = sim.particles_mut();
   const double y_mid = 0.5 * sim.box().ly();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < p.size() && !from_rest; ++i) {
     p.vx[i] += gd * (p.y[i] - y_mid);
     p.omega[i] += -0.5 * gd;  // the mean flow's rotation rate is -gammadot/2
   }

@@ -1,5 +1,6 @@
 #include "grainflow/sim/shear_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -47,6 +48,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   nlohmann::json key;
   for (const char* k : {"N", "K", "seed", "polydispersity", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
+  if (all.contains("aspect")) key["aspect"] = all.at("aspect");
   return key;
 }
 
@@ -60,6 +62,7 @@ SimParams sim_params(const ShearRunSpec& spec) {
   params.skin = spec.skin;
   params.threads = spec.threads;
   params.min_grains_per_thread = spec.min_grains_per_thread;
+  params.mean_flow_follows_height = !spec.positions_only_rescale;
   return params;
 }
 
@@ -76,6 +79,7 @@ void ShearRunSpec::validate() const {
   require_range("K", softness, 0.0, 0.1, true);
   if (n < 2 || n > 10000000) throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(n) + ")");
   require_range("polydispersity", polydispersity, 0.0, 0.9, false, "(size ratio up to 19)");
+  require_range("aspect", aspect, 0.1, 10.0, false, "(Lx / Ly)");
   require_range("skin", skin, 0.0, 2.0, true, "[d]");
   if (n < smallest_grain_count(*this)) {
     char msg[320];
@@ -122,7 +126,9 @@ std::size_t smallest_grain_count(const ShearRunSpec& s) {
   const double w = s.polydispersity;
   const double reach = (1.0 + w) + s.skin;
   const double mean_area = std::numbers::pi / 4.0 * (1.0 + w * w / 3.0);
-  return static_cast<std::size_t>(std::floor(4.0 * reach * reach * kDensestFraction / mean_area)) + 1;
+  // the shorter side is sqrt(area / max(aspect, 1 / aspect))
+  const double elongation = std::max(s.aspect, 1.0 / s.aspect);
+  return static_cast<std::size_t>(std::floor(4.0 * reach * reach * kDensestFraction * elongation / mean_area)) + 1;
 }
 
 double smallest_pair_collision_time(const ShearRunSpec& s) {
@@ -133,22 +139,27 @@ double smallest_pair_collision_time(const ShearRunSpec& s) {
 }
 
 nlohmann::json run_parameters(const ShearRunSpec& s) {
-  return {{"I", s.inertial_number},
-          {"K", s.softness},
-          {"N", s.n},
-          {"strain", s.strain},
-          {"seed", s.seed},
-          {"samples_per_strain", s.samples_per_strain},
-          {"nc", s.steps_per_collision},
-          {"skin", s.skin},
-          {"restitution", s.restitution},
-          {"friction", s.friction},
-          {"kt_over_kn", s.kt_over_kn},
-          {"polydispersity", s.polydispersity},
-          {"pressure_response_strain", s.response_strain},
-          {"target_error", s.target_error},
-          {"min_strain", s.min_strain},
-          {"max_strain", s.max_strain}};
+  nlohmann::json j = {{"I", s.inertial_number},
+                      {"K", s.softness},
+                      {"N", s.n},
+                      {"strain", s.strain},
+                      {"seed", s.seed},
+                      {"samples_per_strain", s.samples_per_strain},
+                      {"nc", s.steps_per_collision},
+                      {"skin", s.skin},
+                      {"restitution", s.restitution},
+                      {"friction", s.friction},
+                      {"kt_over_kn", s.kt_over_kn},
+                      {"polydispersity", s.polydispersity},
+                      {"pressure_response_strain", s.response_strain},
+                      {"target_error", s.target_error},
+                      {"min_strain", s.min_strain},
+                      {"max_strain", s.max_strain}};
+  // the homogeneity diagnostics only when set, so that the keys of existing records stay valid
+  if (s.aspect != 1.0) j["aspect"] = s.aspect;
+  if (s.start_from_rest) j["start_from_rest"] = true;
+  if (s.positions_only_rescale) j["positions_only_rescale"] = true;
+  return j;
 }
 
 static HealthLimits health_limits(const ShearRunSpec& s) {
@@ -202,6 +213,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.seed = spec.seed;
     ps.d_min = 1.0 - spec.polydispersity;
     ps.d_max = 1.0 + spec.polydispersity;
+    ps.aspect = spec.aspect;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
     // elastic packing takes ~1/(1-e) times longer to come to rest (an elastic frictionless one
@@ -240,7 +252,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
   }
   prep_json["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
   if (sim->particles().size() != spec.n) throw InputError("--prepared-in", "holds a different number of grains");
-  start_shear(*sim, spec.inertial_number, spec.response_strain);
+  start_shear(*sim, spec.inertial_number, spec.response_strain, spec.start_from_rest);
   return sim;
 }
 

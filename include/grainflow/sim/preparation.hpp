@@ -13,6 +13,7 @@ struct PackingSpec {
   double d_min = 0.8, d_max = 1.2;  // diameters uniform in [d_min, d_max] [d]
   double initial_fraction = 0.4;    // solid fraction of the random gas before compression
   std::uint64_t seed = 1;
+  double aspect = 1.0;  // Lx / Ly of the cell (the compression keeps it, to a few per cent)
 };
 
 struct RandomGas {
@@ -41,7 +42,8 @@ struct CompressionReport {
 CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {});
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
-// rotation -gd/2 are added to the grains, the height control takes over.
-void start_shear(Simulation& sim, double gd, double response_strain);
+// rotation -gd/2 are added to the grains (unless from_rest: then the grains start at rest and
+// only the Lees-Edwards images move), the height control takes over.
+void start_shear(Simulation& sim, double gd, double response_strain, bool from_rest = false);
 
 }  // namespace grainflow

@@ -35,6 +35,11 @@ struct ShearRunSpec {
   double max_strain = 100.0;
   int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
   std::size_t profile_bins = 10;
+  // diagnostics of the flow's homogeneity (docs/model.md "Homogeneity"); in the record's
+  // parameters only when not at their defaults, so that existing records keep their keys
+  double aspect = 1.0;                      // Lx / Ly of the cell
+  bool start_from_rest = false;             // shear started with the grains at rest, not the affine profile
+  bool positions_only_rescale = false;      // the height control's rescale leaves v_x alone (the old scheme)
   std::string prepared_in, prepared_out;    // reuse / save the compressed packing
   std::string snapshot;                     // write the final state for OVITO (extended XYZ)
   std::string checkpoint;                   // resume from / save the run's full state here
