@@ -26,6 +26,7 @@ struct PackingSpec {
   SizeSampling sizes = SizeSampling::Quantiles;
   double initial_fraction = 0.4;  // solid fraction of the random gas before compression
   std::uint64_t seed = 1;
+  double aspect = 1.0;  // Lx / Ly of the cell (the compression keeps it, to a few per cent)
 };
 
 struct RandomGas {
@@ -54,7 +55,8 @@ struct CompressionReport {
 CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {});
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
-// rotation -gd/2 are added to the grains, the height control takes over.
-void start_shear(Simulation& sim, double gd, double response_strain);
+// rotation -gd/2 are added to the grains (unless from_rest: then the grains start at rest and
+// only the Lees-Edwards images move), the height control takes over.
+void start_shear(Simulation& sim, double gd, double response_strain, bool from_rest = false);
 
 }  // namespace grainflow
