@@ -43,7 +43,8 @@ def settings_of(db):
 
 
 def label(params):
-    return f"I={params['I']:g} K={params['K']:g} N={params['N']}"
+    sizes = "" if params.get("size_sampling", "quantiles") == "quantiles" else f" sizes={params['size_sampling']}"
+    return f"I={params['I']:g} K={params['K']:g} N={params['N']}{sizes}"
 
 
 def ratio_of(records, name):
