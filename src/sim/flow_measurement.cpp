@@ -212,7 +212,10 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   // ln L_y's own independent samples: how well its spread is known
   e["n_eff"] = l.n_effective;
   e["tau_int_samples"] = l.tau_int;
-  e["reliable"] = l.reliable;
+  // approximate always: where S dt is not small against P tau (stiff grains, high I) the plain
+  // mean also carries the fluctuations of the S-weighting, which this leaves out; the seeds
+  // scatter 0.95-1.7x this error over the calibration settings (docs/error-bars.md)
+  e["reliable"] = false;
   e["method"] = "height-control identity";
   return e;
 }
