@@ -105,6 +105,8 @@ int run_command(RunFlags& f) {
     std::fprintf(stderr, "grainflow: wrote %s:%s; %.3g particle-steps/s\n", f.out.c_str(), line.c_str(),
                  result["particle_steps_per_s"].get<double>());
   }
+  if (const std::string w = grainflow::result_warning(result); !w.empty())
+    std::fprintf(stderr, "grainflow: warning: %s\n", w.c_str());
   return 0;
 }
 

@@ -175,6 +175,32 @@ nlohmann::json collapse(const std::vector<Point>& pts, const char* pdf_name, con
   return {{"mean_log_spread", m / static_cast<double>(spreads.size())}, {"x", grid}, {"log_spread", spreads}};
 }
 
+// Why a record cannot test the paper's laws, which assume steady homogeneous shear, or "" if
+// it can: its `homogeneity` verdict (sim/flow_measurement.hpp), or for a record written before
+// the verdict existed, the same profile thresholds applied to its velocity profile.
+std::string inhomogeneity(const nlohmann::json& res) {
+  if (res.contains("homogeneity")) {
+    const auto& h = res["homogeneity"];
+    if (h.value("homogeneous", true)) return "";
+    std::string why = "not homogeneous:";
+    for (const auto& r : h.value("reasons", nlohmann::json::array())) {
+      why += ' ';
+      why += r.get<std::string>();
+      why += ';';
+    }
+    return why;
+  }
+  if (!res.contains("velocity_profile")) return "";
+  const auto& v = res["velocity_profile"];
+  constexpr double kSlope = 0.05, kDeviation = 0.03;  // kMaxSlopeError, kMaxProfileDeviation
+  const double slope = v.value("slope_over_gd", 1.0), dev = v.value("max_deviation_over_gd_ly", 0.0);
+  if (std::abs(slope - 1.0) <= kSlope && dev <= kDeviation) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "not homogeneous: profile slope %.3f x gammadot, deviation %.3f gammadot Ly", slope,
+                dev);
+  return buf;
+}
+
 }  // namespace
 
 nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint64_t seed) {
@@ -192,6 +218,11 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
     const nlohmann::json* drift = res.contains("steady_state") ? &res["steady_state"] : nullptr;
     if (drift && drift->contains("drift") && !(*drift)["drift"].value("stationary", true)) {
       skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", "no steady state (drift)"}});
+      continue;
+    }
+    // nor does a flow that is not homogeneous (docs/model.md "Homogeneity")
+    if (const std::string why = inhomogeneity(res); !why.empty()) {
+      skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", why}});
       continue;
     }
     pts.push_back({p["I"].get<double>(), p["K"].get<double>(), p["seed"].get<std::uint64_t>(), &res["observables"],
@@ -344,6 +375,15 @@ std::string fit_table(const nlohmann::json& fit) {
       first = false;
     }
     (void)key;
+  }
+  const auto& out = fit.value("records_left_out", nlohmann::json::array());
+  if (!out.empty()) {
+    s += "records left out of every law (" + std::to_string(out.size()) + "):\n";
+    for (const auto& r : out) {
+      std::snprintf(buf, sizeof buf, "  I = %-8g K = %-8g seed %-4s %s\n", r["I"].get<double>(), r["K"].get<double>(),
+                    r["seed"].dump().c_str(), r.value("reason", "").c_str());
+      s += buf;
+    }
   }
   return s;
 }

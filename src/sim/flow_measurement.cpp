@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "grainflow/measure/block_average.hpp"
 #include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/measure/steady_state.hpp"
+#include "grainflow/sim/layer_profile.hpp"
 
 namespace grainflow {
 
@@ -60,6 +62,7 @@ void FlowMeasurement::after_step(const Simulation& sim) {
   ++acc_steps_;
   if (steps_seen_ % plan_.steps_per_psi_sample == 0) psi_sample(sim);
   if (steps_seen_ % plan_.steps_per_sample == 0) force_sample(sim);
+  if (steps_seen_ % plan_.steps_per_sample == 0) layer_sample(sim);
   wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -128,6 +131,55 @@ void FlowMeasurement::force_sample(const Simulation& sim) {
   A_.push_back(std::sqrt(std::max(0.0, saa / nn - (sa / nn) * (sa / nn))));         // delta a / (d / t_i^2)
   T_.push_back(0.5 * suu / nn);  // granular temperature per degree of freedom [(d/t_i)^2]
   ch.profile.accumulate(p, sim.box().ly());
+}
+
+void FlowMeasurement::layer_sample(const Simulation& sim) {
+  const LayerProfile L = layer_profile(sim, kLayerBins);
+  for (std::size_t b = 0; b < kLayerBins; ++b) layer_sxy_.push_back(L.sxy(b) / P_);
+}
+
+nlohmann::json homogeneity_verdict(double slope_over_gd, double max_deviation_over_gd_ly,
+                                   const std::vector<double>& layer_sxy, const std::vector<double>& layer_sxy_stderr) {
+  nlohmann::json reasons = nlohmann::json::array();
+  char buf[200];
+  if (!(std::abs(slope_over_gd - 1.0) <= kMaxSlopeError)) {
+    std::snprintf(buf, sizeof buf, "profile slope %.3f x gammadot (allowed 1 +- %.2f)", slope_over_gd, kMaxSlopeError);
+    reasons.push_back(buf);
+  }
+  if (!(max_deviation_over_gd_ly <= kMaxProfileDeviation)) {
+    std::snprintf(buf, sizeof buf, "profile off its line by %.3f gammadot Ly (allowed %.2f)", max_deviation_over_gd_ly,
+                  kMaxProfileDeviation);
+    reasons.push_back(buf);
+  }
+  // the momentum balance: the layers' sigma_xy against their mean
+  double mean = 0.0;
+  for (double s : layer_sxy) mean += s;
+  mean /= std::max<double>(1.0, static_cast<double>(layer_sxy.size()));
+  double variation = 0.0, z = 0.0;
+  for (std::size_t b = 0; b < layer_sxy.size(); ++b) {
+    const double dev = std::abs(layer_sxy[b] - mean);
+    const double rel = mean != 0.0 ? dev / std::abs(mean) : 0.0;
+    const double zb = b < layer_sxy_stderr.size() && layer_sxy_stderr[b] > 0.0 ? dev / layer_sxy_stderr[b] : 0.0;
+    variation = std::max(variation, rel);
+    z = std::max(z, zb);
+  }
+  const bool balanced = layer_sxy.empty() || !(variation > kMaxStressVariation && z > kStressVariationZ);
+  if (!balanced) {
+    std::snprintf(buf, sizeof buf, "sigma_xy differs between layers by %.0f%% of its mean (%.1f standard errors)",
+                  100.0 * variation, z);
+    reasons.push_back(buf);
+  }
+  return {{"homogeneous", reasons.empty()},
+          {"reasons", reasons},
+          {"profile_slope_over_gd", slope_over_gd},
+          {"max_deviation_over_gd_ly", max_deviation_over_gd_ly},
+          {"sigma_xy_layer_variation", variation},
+          {"sigma_xy_layer_z", z},
+          {"thresholds",
+           {{"slope_error", kMaxSlopeError},
+            {"max_deviation_over_gd_ly", kMaxProfileDeviation},
+            {"sigma_xy_layer_variation", kMaxStressVariation},
+            {"sigma_xy_layer_z", kStressVariationZ}}}};
 }
 
 std::size_t FlowMeasurement::steady_start() const {
@@ -283,6 +335,19 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
                              {"vx", all.profile.mean_vx()},
                              {"slope_over_gd", all.profile.slope(ly_mean) / gd_},
                              {"max_deviation_over_gd_ly", all.profile.max_deviation(ly_mean) / (gd_ * ly_mean)}};
+  // the momentum balance: each layer's time-averaged sigma_xy, with its blocking error
+  std::vector<double> layer_mean, layer_err;
+  const std::size_t layer_samples = layer_sxy_.size() / kLayerBins;
+  for (std::size_t b = 0; b < kLayerBins && first < layer_samples; ++b) {
+    std::vector<double> s;
+    for (std::size_t k = first; k < layer_samples; ++k) s.push_back(layer_sxy_[k * kLayerBins + b]);
+    const BlockEstimate e = block_average(s);
+    layer_mean.push_back(e.mean);
+    layer_err.push_back(e.stderr_);
+  }
+  out["layers"] = {{"bins", kLayerBins}, {"sigma_xy_over_P", layer_mean}, {"stderr", layer_err}};
+  out["homogeneity"] = homogeneity_verdict(all.profile.slope(ly_mean) / gd_,
+                                           all.profile.max_deviation(ly_mean) / (gd_ * ly_mean), layer_mean, layer_err);
   out["series"] = {{"strain", strain_}, {"sigma_yy_over_P", syy_}, {"phi", phi_}, {"mu_eff", mu_},
                    {"F", F_},           {"dv_over_gd", dv_},       {"A", A_}};
   return out;
@@ -318,6 +383,7 @@ nlohmann::json FlowMeasurement::state() const {
   j["psi"] = psi_.state();
   j["psi_sample_step"] = psi_sample_step_;
   j["wall"] = wall_;
+  j["layer_sxy"] = layer_sxy_;
   return j;
 }
 
@@ -342,6 +408,7 @@ void FlowMeasurement::restore(const nlohmann::json& j) {
   psi_.restore(j.at("psi"));
   psi_sample_step_ = j.at("psi_sample_step").get<std::vector<std::int64_t>>();
   wall_ = j.at("wall").get<double>();
+  layer_sxy_ = j.value("layer_sxy", std::vector<double>{});
 }
 
 }  // namespace grainflow

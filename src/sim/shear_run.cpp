@@ -14,6 +14,7 @@
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/stop_request.hpp"
 #include "grainflow/core/version.hpp"
+#include "grainflow/measure/steady_state.hpp"
 #include "grainflow/sim/flow_measurement.hpp"
 #include "grainflow/sim/health_check.hpp"
 #include "grainflow/sim/preparation.hpp"
@@ -442,8 +443,37 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       {"stopped_because", stop_reason}};
   out["measurement_wall_s"] = meas.wall_seconds();
   out["measurement_fraction"] = meas.wall_seconds() / wall;
-  for (const char* part : {"observables", "psi", "pdfs", "velocity_profile", "series"}) out[part] = measured[part];
+  for (const char* part : {"observables", "psi", "pdfs", "velocity_profile", "layers", "homogeneity", "series"})
+    out[part] = measured[part];
   return out;
+}
+
+std::string result_warning(const nlohmann::json& record) {
+  std::string w;
+  const nlohmann::json h = record.value("homogeneity", nlohmann::json::object());
+  if (h.value("homogeneous", true) == false) {
+    w += "not homogeneous:";
+    for (const auto& r : h.at("reasons")) {
+      w += ' ';
+      w += r.get<std::string>();
+      w += ';';
+    }
+  }
+  const nlohmann::json d =
+      record.value("steady_state", nlohmann::json::object()).value("drift", nlohmann::json::object());
+  if (d.value("stationary", true) == false) {
+    if (!w.empty()) w += ' ';
+    w.append("not stationary: the halves of the steady window differ in");
+    for (const auto& [name, c] : d.at("halves").items())
+      if (c.value("z", 0.0) >= d.value("threshold_z", kDriftZ)) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " %s (z = %.1f)", name.c_str(), c.value("z", 0.0));
+        w += buf;
+      }
+    w += ";";
+  }
+  if (!w.empty()) w += " the paper's laws assume steady, homogeneous shear (docs/model.md \"Homogeneity\")";
+  return w;
 }
 
 nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress) {

@@ -147,3 +147,33 @@ TEST(PaperLaws, ARunWithoutASteadyStateIsLeftOutWithItsReason) {
   for (const auto& r : after["records_left_out"]) named = named || r["reason"] == "no steady state (drift)";
   EXPECT_TRUE(named) << after["records_left_out"].dump();
 }
+
+// Issue 20: a record whose flow is not homogeneous tests no law either: by its verdict, or (a
+// record older than the verdict) by its velocity profile; the table lists what was left out.
+TEST(PaperLaws, ARecordThatIsNotHomogeneousIsLeftOutAndListed) {
+  nlohmann::json db = synthetic_database(0.02, 7);
+  const nlohmann::json before = fit_paper_laws(db, 0);
+  nlohmann::json banded = db["records"]["0"];
+  banded["parameters"]["seed"] = 2;
+  banded["result"]["observables"]["F"]["value"] = 1e3;
+  banded["result"]["homogeneity"] = {{"homogeneous", false}, {"reasons", {"profile slope 0.893 x gammadot"}}};
+  db["records"]["banded"] = banded;
+  nlohmann::json old = db["records"]["1"];
+  old["parameters"]["seed"] = 3;
+  old["result"]["observables"]["F"]["value"] = 1e3;
+  old["result"]["velocity_profile"] = {{"slope_over_gd", 0.896}, {"max_deviation_over_gd_ly", 0.0185}};
+  db["records"]["old"] = old;
+  nlohmann::json fine = db["records"]["2"];  // a homogeneous old record stays in
+  fine["result"]["velocity_profile"] = {{"slope_over_gd", 1.01}, {"max_deviation_over_gd_ly", 0.01}};
+  db["records"]["2"] = fine;
+  const nlohmann::json after = fit_paper_laws(db, 0);
+  EXPECT_EQ(after["alpha"]["value"], before["alpha"]["value"]);
+  ASSERT_EQ(after["records_left_out"].size(), 3u);  // and the failed run
+  int named = 0;
+  for (const auto& r : after["records_left_out"])
+    named += r["reason"].get<std::string>().rfind("not homogeneous:", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(named, 2) << after["records_left_out"].dump();
+  const std::string table = fit_table(after);
+  EXPECT_NE(table.find("records left out of every law (3)"), std::string::npos) << table;
+  EXPECT_NE(table.find("profile slope 0.896"), std::string::npos) << table;
+}

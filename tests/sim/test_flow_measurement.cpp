@@ -56,3 +56,37 @@ TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
     s1 += pdf["density"][b].get<double>() * (pdf["edges"][b + 1].get<double>() - pdf["edges"][b].get<double>());
   EXPECT_NEAR(s1, 1.0, 1e-9);
 }
+
+// Issue 20: the homogeneity verdict and its thresholds (docs/model.md "Homogeneity").
+TEST(FlowMeasurement, HomogeneityVerdictNamesEachFailedCriterion) {
+  const std::vector<double> flat(10, -0.58), err(10, 0.01);
+  EXPECT_TRUE(homogeneity_verdict(1.001, 0.002, flat, err)["homogeneous"].get<bool>());
+  // the old scheme's I = 0.5 record: slope 0.893, deviation 0.05, boundary layers at -0.63
+  std::vector<double> banded = {-0.63, -0.566, -0.548, -0.539, -0.552, -0.567, -0.574, -0.576, -0.595, -0.634};
+  const nlohmann::json v = homogeneity_verdict(0.893, 0.05, banded, err);
+  EXPECT_FALSE(v["homogeneous"].get<bool>());
+  EXPECT_EQ(v["reasons"].size(), 3u) << v.dump();
+  EXPECT_NEAR(v["sigma_xy_layer_variation"].get<double>(), 0.0966, 1e-3);
+  // a large variation within its errors is noise, not a failed balance
+  const std::vector<double> noisy(10, 0.2);
+  EXPECT_TRUE(homogeneity_verdict(1.0, 0.01, banded, noisy)["homogeneous"].get<bool>());
+}
+
+TEST(ShearRun, EveryRecordCarriesItsHomogeneityAndAWarningWhenItFails) {
+  ShearRunSpec s;
+  s.inertial_number = 0.1;
+  s.n = 300;
+  s.strain = 3.0;
+  s.seed = 3;
+  const nlohmann::json r = run_shear(s);
+  ASSERT_TRUE(r.contains("homogeneity"));
+  EXPECT_EQ(r["layers"]["sigma_xy_over_P"].size(), kLayerBins);
+  nlohmann::json bad = r;
+  bad["homogeneity"] = homogeneity_verdict(0.8, 0.05, {}, {});
+  bad["steady_state"]["drift"]["stationary"] = false;
+  bad["steady_state"]["drift"]["halves"]["phi"]["z"] = 9.0;
+  const std::string w = result_warning(bad);
+  EXPECT_NE(w.find("not homogeneous: profile slope 0.800"), std::string::npos) << w;
+  EXPECT_NE(w.find("not stationary"), std::string::npos) << w;
+  EXPECT_NE(w.find("phi (z = 9.0)"), std::string::npos) << w;
+}

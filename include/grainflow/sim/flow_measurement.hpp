@@ -37,6 +37,24 @@ struct MeasurementPlan {
 MeasurementPlan plan_for(double inertial_number, double softness, double dt, double samples_per_strain,
                          std::size_t profile_bins);
 
+// The homogeneity verdict of a record (docs/model.md "Homogeneity"): the paper's laws hold for
+// steady, homogeneous shear, so a record is homogeneous only if its time-averaged profile is
+// linear with the imposed slope and its shear stress is the same in every layer (momentum
+// balance). Thresholds: the low-I records of results/quick.json have |slope - 1| <= 0.031 and
+// deviations <= 0.023; the old scheme's I = 0.5 records 0.085-0.104 and 0.017-0.019.
+inline constexpr double kMaxSlopeError = 0.05;        // |slope / gammadot - 1|
+inline constexpr double kMaxProfileDeviation = 0.03;  // largest bin deviation from the line / (gammadot Ly)
+// a layer's sigma_xy off the mean of the layers by more than this fraction of it ...
+inline constexpr double kMaxStressVariation = 0.05;
+// ... and by more than this many of its standard errors is a failed momentum balance
+inline constexpr double kStressVariationZ = 4.0;
+inline constexpr std::size_t kLayerBins = 10;  // layers of y/Ly for the stress balance
+
+// The verdict from the profile's slope and deviation and the layers' sigma_xy (means and
+// standard errors): {"homogeneous", "reasons", the numbers and the thresholds}.
+nlohmann::json homogeneity_verdict(double slope_over_gd, double max_deviation_over_gd_ly,
+                                   const std::vector<double>& layer_sxy, const std::vector<double>& layer_sxy_stderr);
+
 // f_y [P d] of every force-bearing contact (counted once: the pair's action; its reaction is -f_y)
 std::vector<double> contact_forces_y(const Simulation& sim);
 
@@ -71,6 +89,7 @@ class FlowMeasurement {
   };
   void force_sample(const Simulation& sim);
   void psi_sample(const Simulation& sim);
+  void layer_sample(const Simulation& sim);  // sigma_xy of kLayerBins layers (sim/layer_profile.hpp)
   std::size_t first_psi_group(std::size_t first_sample) const;
 
   MeasurementPlan plan_;
@@ -88,6 +107,8 @@ class FlowMeasurement {
   std::vector<std::int64_t> psi_sample_step_;  // step of each psi sample (relative to step0)
   std::vector<double> vy_by_id_;
   double wall_ = 0.0;
+  // sigma_xy / P of each layer at each force sample, kLayerBins a sample
+  std::vector<double> layer_sxy_;
 };
 
 }  // namespace grainflow

@@ -81,6 +81,11 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
 
 nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress = {});
 
+// What is wrong with a record for testing the paper's laws, in one line, or "" if nothing: not
+// homogeneous (its `homogeneity` verdict, with the reasons) or not stationary (the halves of
+// its steady window differ, steady_state.drift). `grainflow run` prints it as a warning.
+std::string result_warning(const nlohmann::json& record);
+
 // spec.replicas independent runs (seeds seed, seed+1, ...), averaged: the scatter between
 // seeds is the error bar (block errors can miss slow, cell-sized fluctuations)
 nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress = {});
