@@ -41,9 +41,10 @@ struct RunFlags {
 // Flags shared by `run` and `bench`, each with its unit and range in the help text.
 void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   ShearRunSpec& s = f.spec;
-  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 10]")
+  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 1] (the dense regime)")
       ->capture_default_str();
-  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.1]")->capture_default_str();
+  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.01], with I sqrt(K) <= 0.05 (rigid grains)")
+      ->capture_default_str();
   cmd.add_option("--N", f.n, "number of disks, in [2, 1e7]")->capture_default_str();
   cmd.add_option("--seed", s.seed, "random seed of the packing, >= 0")->capture_default_str();
   cmd.add_option("--threads", s.threads, "OpenMP threads for this run, in [1, 1024]")->capture_default_str();

@@ -76,8 +76,37 @@ std::string failure_state_path(const ShearRunSpec& s) {
 }  // namespace
 
 void ShearRunSpec::validate() const {
-  require_range("I", inertial_number, 0.0, 10.0, true);
-  require_range("K", softness, 0.0, 0.1, true);
+  // outside the dense, rigid regime of the paper's model no steady state was found (docs/robustness.md)
+  if (!(inertial_number > kMaxInertialNumber)) require_range("I", inertial_number, 0.0, kMaxInertialNumber, true);
+  if (!(softness > kMaxSoftness)) require_range("K", softness, 0.0, kMaxSoftness, true);
+  if (inertial_number > kMaxInertialNumber) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "must be at most %g (got %g): above it the shear time 1/gammadot is shorter than the inertial time "
+                  "t_i, outside the dense regime t_c < t_i < 1/gammadot of the paper's model; at N = 1000 I = 1.5 is a "
+                  "dense gas (phi 0.42) and at I = 3 and 10 the cell dilates without a steady state until collisions "
+                  "overlap grains by 0.3 d (docs/robustness.md)",
+                  kMaxInertialNumber, inertial_number);
+    throw InputError("--I", msg);
+  }
+  if (softness > kMaxSoftness) {
+    char msg[300];
+    std::snprintf(msg, sizeof msg,
+                  "must be at most %g (got %g): softer grains leave the rigid limit K = P d/k_n << 1 of the paper's "
+                  "model; at K = 0.1 the compression alone overlaps grains by a quarter of their diameter "
+                  "(docs/robustness.md)",
+                  kMaxSoftness, softness);
+    throw InputError("--K", msg);
+  }
+  if (inertial_number * std::sqrt(softness) > kMaxCollisionShear) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "with --I %g: t_c gammadot = I sqrt(K) = %.3g must be at most %g (got K = %g): a collision must be "
+                  "short against the shear time (t_c << 1/gammadot); at 0.09 impacts overlap grains by 0.22 d and at "
+                  "0.1 and above the runs blew up (docs/robustness.md)",
+                  inertial_number, inertial_number * std::sqrt(softness), kMaxCollisionShear, softness);
+    throw InputError("--K", msg);
+  }
   if (n < 2 || n > 10000000) throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(n) + ")");
   require_range("polydispersity", polydispersity, 0.0, 0.9, false, "(size ratio up to 19)");
   require_range("aspect", aspect, 0.1, 10.0, false, "(Lx / Ly)");

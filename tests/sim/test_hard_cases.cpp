@@ -156,3 +156,28 @@ TEST(HardCases, AWholeRunIsBitwiseTheSameForTheSameSeedOnOneOrTwoThreads) {
   s.seed += 1;
   EXPECT_NE(run_shear(s)["observables"], one["observables"]);  // and a seed does change it
 }
+
+// The accepted range is the dense, rigid regime t_c < t_i < 1/gammadot of the paper's model
+// (docs/robustness.md, "The accepted range"): beyond it the grid found no steady state or a
+// blow-up, so such a state point is refused before it runs, with the reason.
+TEST(HardCases, StatePointsOutsideTheDenseRigidRegimeAreRefusedWithTheReason) {
+  auto refusal = [](double I, double K) {
+    ShearRunSpec s;
+    s.inertial_number = I;
+    s.softness = K;
+    try {
+      s.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal(0.9, 1e-3), "");
+  EXPECT_EQ(refusal(1.0, 1e-5), "");
+  EXPECT_EQ(refusal(0.5, 1e-2), "");  // I sqrt(K) = 0.05
+  EXPECT_NE(refusal(1.5, 1e-3).find("outside the dense regime"), std::string::npos);
+  EXPECT_NE(refusal(10.0, 1e-5).find("--I: must be at most 1"), std::string::npos);
+  EXPECT_NE(refusal(0.1, 0.1).find("rigid limit"), std::string::npos);
+  EXPECT_NE(refusal(0.9, 1e-2).find("t_c gammadot = I sqrt(K) = 0.09"), std::string::npos);
+  EXPECT_NE(refusal(0.0, 1e-3).find("--I: must be in (0, 1]"), std::string::npos);
+}

@@ -48,7 +48,7 @@ TEST(SweepSpec, RefusesUnknownKeysOutOfRangeValuesAndDuplicates) {
             std::string::npos);
   const std::string range = error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [-0.1], "K": [1e-3]}})"));
   EXPECT_NE(range.find("--I"), std::string::npos) << range;
-  EXPECT_NE(range.find("(0, 10]"), std::string::npos) << range;
+  EXPECT_NE(range.find("(0, 1]"), std::string::npos) << range;  // the dense regime (docs/robustness.md)
   EXPECT_NE(
       error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1, 0.1], "K": [1e-3]}})")).find("duplicate"),
       std::string::npos);

@@ -61,6 +61,15 @@ class RunInterrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The accepted state points (docs/robustness.md, "The accepted range"): the dense regime and
+// the rigid limit of the paper's model, t_c < t_i < 1/gammadot, with t_c = sqrt(K) t_i. Outside
+// them the grid I in {0.9, 1.5, 3, 10} x K in {1e-5, 1e-3, 1e-1} at N = 1000 found no steady
+// state or blew up; they are refused before anything runs.
+inline constexpr double kMaxInertialNumber = 1.0;  // t_i < 1/gammadot
+inline constexpr double kMaxSoftness = 1e-2;       // K << 1: overlaps of a few per cent
+inline constexpr double kMaxCollisionShear =
+    0.05;  // t_c gammadot = I sqrt(K): a collision short against the shear time
+
 // Every parameter that changes a run's result, canonically ordered (a database key; what a
 // checkpoint must match to be resumed).
 nlohmann::json run_parameters(const ShearRunSpec& s);
