@@ -583,7 +583,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   // the flow's homogeneity and its diagnostics (docs/model.md "Homogeneity")
   run->add_option("--profile-bins", run_flags.spec.profile_bins,
-                  "bins of y/Ly for the velocity profile and the layer stresses, in [2, 1000]")
+                  "bins of y/Ly for the velocity profile (the layer stresses use 10), in [2, 1000]")
       ->capture_default_str();
   run->add_option("--aspect", run_flags.spec.aspect, "cell aspect ratio Lx/Ly, in [0.1, 10]")->capture_default_str();
   run->add_flag("--start-from-rest", run_flags.spec.start_from_rest,
