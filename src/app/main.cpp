@@ -42,9 +42,10 @@ struct RunFlags {
 // Flags shared by `run` and `bench`, each with its unit and range in the help text.
 void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   ShearRunSpec& s = f.spec;
-  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 10]")
+  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 1] (the dense regime)")
       ->capture_default_str();
-  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.1]")->capture_default_str();
+  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.01], with I sqrt(K) <= 0.05 (rigid grains)")
+      ->capture_default_str();
   cmd.add_option("--N", f.n, "number of disks, in [2, 1e7]")->capture_default_str();
   cmd.add_option("--seed", s.seed, "random seed of the packing, >= 0")->capture_default_str();
   cmd.add_option("--threads", s.threads, "OpenMP threads for this run, in [1, 1024]")->capture_default_str();
@@ -112,6 +113,8 @@ int run_command(RunFlags& f) {
     std::fprintf(stderr, "grainflow: wrote %s:%s; %.3g particle-steps/s\n", f.out.c_str(), line.c_str(),
                  result["particle_steps_per_s"].get<double>());
   }
+  if (const std::string w = grainflow::result_warning(result); !w.empty())
+    std::fprintf(stderr, "grainflow: warning: %s\n", w.c_str());
   return 0;
 }
 
@@ -587,7 +590,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   // the flow's homogeneity and its diagnostics (docs/model.md "Homogeneity")
   run->add_option("--profile-bins", run_flags.spec.profile_bins,
-                  "bins of y/Ly for the velocity profile and the layer stresses, in [2, 1000]")
+                  "bins of y/Ly for the velocity profile (the layer stresses use 10), in [2, 1000]")
       ->capture_default_str();
   run->add_option("--aspect", run_flags.spec.aspect, "cell aspect ratio Lx/Ly, in [0.1, 10]")->capture_default_str();
   run->add_flag("--start-from-rest", run_flags.spec.start_from_rest,

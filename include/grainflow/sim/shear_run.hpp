@@ -63,6 +63,15 @@ class RunInterrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The accepted state points (docs/robustness.md, "The accepted range"): the dense regime and
+// the rigid limit of the paper's model, t_c < t_i < 1/gammadot, with t_c = sqrt(K) t_i. Outside
+// them the grid I in {0.9, 1.5, 3, 10} x K in {1e-5, 1e-3, 1e-1} at N = 1000 found no steady
+// state or blew up; they are refused before anything runs.
+inline constexpr double kMaxInertialNumber = 1.0;  // t_i < 1/gammadot
+inline constexpr double kMaxSoftness = 1e-2;       // K << 1: overlaps of a few per cent
+inline constexpr double kMaxCollisionShear =
+    0.05;  // t_c gammadot = I sqrt(K): a collision short against the shear time
+
 // Every parameter that changes a run's result, canonically ordered (a database key; what a
 // checkpoint must match to be resumed).
 nlohmann::json run_parameters(const ShearRunSpec& s);
@@ -82,6 +91,11 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                                           const Progress& progress = {});
 
 nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress = {});
+
+// What is wrong with a record for testing the paper's laws, in one line, or "" if nothing: not
+// homogeneous (its `homogeneity` verdict, with the reasons) or not stationary (the halves of
+// its steady window differ, steady_state.drift). `grainflow run` prints it as a warning.
+std::string result_warning(const nlohmann::json& record);
 
 // spec.replicas independent runs (seeds seed, seed+1, ...), averaged: the scatter between
 // seeds is the error bar (block errors can miss slow, cell-sized fluctuations)
