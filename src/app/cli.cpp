@@ -1,0 +1,52 @@
+// The state-point flags that `run` and `bench` share.
+#include "cli.hpp"
+
+#include <cstdio>
+
+#include "grainflow/core/input_error.hpp"
+
+namespace grainflow::cli {
+
+void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
+  ShearRunSpec& s = f.spec;
+  cmd.add_option("--I", s.inertial_number, "inertial number I = gammadot d sqrt(rho/P), in (0, 10]")
+      ->capture_default_str();
+  cmd.add_option("--K", s.softness, "softness K = P d / k_n, in (0, 0.1]")->capture_default_str();
+  cmd.add_option("--N", f.n, "number of disks, in [2, 1e7]")->capture_default_str();
+  cmd.add_option("--seed", s.seed, "random seed of the packing, >= 0")->capture_default_str();
+  cmd.add_option("--threads", s.threads, "OpenMP threads for this run, in [1, 1024]")->capture_default_str();
+  cmd.add_option("--nc", s.steps_per_collision,
+                 "time steps per collision of the two smallest grains (dt = t_c/nc), in [5, 1e5]")
+      ->capture_default_str();
+  cmd.add_option("--skin", s.skin, "Verlet skin [d], in (0, 2]")->capture_default_str();
+  cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
+  cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
+  cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")->capture_default_str();
+  cmd.add_option("--polydispersity", s.polydispersity,
+                 "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
+      ->capture_default_str();
+  cmd.add_option("--max-overlap", s.max_overlap,
+                 "blow-up limit: an overlap above this fraction of the smaller diameter stops the run, in (0, 1]")
+      ->capture_default_str();
+  cmd.add_option("--pressure-response", s.response_strain,
+                 "response time of the height control [strain units], in (0, 1000]")
+      ->capture_default_str();
+  cmd.add_option("--prepared-in", s.prepared_in,
+                 "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
+  cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");
+  cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
+}
+
+void finish_spec(RunFlags& f) {
+  if (f.n < 2 || f.n > 10000000)
+    throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(f.n) + ")");
+  f.spec.n = static_cast<std::size_t>(f.n);
+  f.spec.validate();
+}
+
+Progress progress_for(const RunFlags& f) {
+  if (f.quiet) return {};
+  return [](const std::string& s) { std::fprintf(stderr, "grainflow: %s\n", s.c_str()); };
+}
+
+}  // namespace grainflow::cli

@@ -1,0 +1,150 @@
+// `grainflow db list|show|merge|export-csv`: inspect and combine results databases.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli.hpp"
+#include "grainflow/core/input_error.hpp"
+#include "grainflow/sim/state_io.hpp"
+#include "grainflow/sweep/results_database.hpp"
+#include "grainflow/sweep/sweep_spec.hpp"
+
+namespace grainflow::cli {
+
+namespace {
+
+struct DbFlags {
+  std::string db, key, out, spec;
+  std::vector<std::string> sources;
+};
+
+void merge_into(ResultsDatabase& dest, const std::string& src) {
+  const std::size_t taken = dest.merge_from(read_database(src));
+  std::fprintf(stderr, "grainflow db: merged %zu records of %s into %s\n", taken, src.c_str(), dest.path().c_str());
+}
+
+// one line per record: status, state point, seed, and the paper's observables
+int db_list(const DbFlags& f) {
+  const nlohmann::json db = ResultsDatabase(f.db).read();
+  std::size_t k = 0;
+  for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k) {
+    const auto& r = it.value();
+    const auto& p = r["parameters"];
+    std::printf("%3zu %-9s I=%-7g K=%-7g N=%-6zu seed=%-3llu", k, r.value("status", "?").c_str(), p["I"].get<double>(),
+                p["K"].get<double>(), p["N"].get<std::size_t>(), p["seed"].get<unsigned long long>());
+    if (is_completed(r))
+      for (const char* o : {"F", "dv_over_gd", "A", "Psi_gd", "mu_eff"}) {
+        const auto& e = r["result"]["observables"][o];
+        if (e["value"].is_null())
+          std::printf(" %s=n/a", o);
+        else
+          std::printf(" %s=%.4g", o, e["value"].get<double>());
+      }
+    else
+      std::printf(" error: %s", r.value("error", "").c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int db_show(const DbFlags& f) {
+  const nlohmann::json db = ResultsDatabase(f.db).read();
+  std::size_t k = 0;
+  for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k)
+    if (it.key() == f.key || std::to_string(k) == f.key) {
+      std::cout << it.value().dump(2) << "\n";
+      return 0;
+    }
+  throw InputError("KEY", "no record " + f.key + " in " + f.db + " (give an index from `db list` or a key)");
+}
+
+// fold the sources into DEST; with --spec, then list the sweep's jobs DEST does not hold completed
+int db_merge(const DbFlags& f) {
+  const SweepSpec sweep = f.spec.empty() ? SweepSpec{} : load_sweep(f.spec);
+  for (const std::string& src : f.sources)  // a missing source is a typo, not an empty database
+    if (!std::filesystem::exists(src)) throw InputError("SOURCES", "no database " + src);
+  ResultsDatabase dest(f.db);
+  for (const std::string& src : f.sources) merge_into(dest, src);
+  if (f.spec.empty()) return 0;
+  const nlohmann::json records = dest.read()["records"];
+  std::size_t left = 0;
+  for (const SweepJob& j : sweep.jobs) {
+    if (holds_completed(records, j.key)) continue;
+    ++left;
+    std::fprintf(stderr, "grainflow db: not completed: I=%g K=%g N=%zu seed=%llu: %s\n", j.spec.inertial_number,
+                 j.spec.softness, j.spec.n, static_cast<unsigned long long>(j.spec.seed),
+                 records.contains(j.key) ? ("failed: " + records[j.key].value("error", "")).c_str() : "no record");
+  }
+  std::fprintf(stderr, "grainflow db: %s holds %zu of the %zu jobs of %s completed\n", f.db.c_str(),
+               sweep.jobs.size() - left, sweep.jobs.size(), f.spec.c_str());
+  return left > 0 ? 1 : 0;
+}
+
+int db_export_csv(const DbFlags& f) {
+  const nlohmann::json db = ResultsDatabase(f.db).read();
+  const std::vector<std::string> obs = {"F",
+                                        "F_abs",
+                                        "mean_abs_fy",
+                                        "beta",
+                                        "dv_over_gd",
+                                        "A",
+                                        "da_over_dgd2",
+                                        "Psi_gd",
+                                        "mu_eff",
+                                        "phi",
+                                        "Z",
+                                        "sigma_yy_over_P",
+                                        "granular_temperature",
+                                        "sliding_fraction"};
+  std::string csv = "I,K,N,seed,strain,status";
+  for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
+  csv += "\n";
+  for (const auto& r : db["records"]) {
+    const auto& p = r["parameters"];
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%zu,%llu,%.17g,%s", p["I"].get<double>(), p["K"].get<double>(),
+                  p["N"].get<std::size_t>(), p["seed"].get<unsigned long long>(), p["strain"].get<double>(),
+                  r.value("status", "?").c_str());
+    csv += buf;
+    for (const auto& o : obs) {
+      for (const char* part : {"value", "stderr"}) {
+        const bool have = is_completed(r) && !r["result"]["observables"][o][part].is_null();
+        csv += have ? "," + std::to_string(r["result"]["observables"][o][part].get<double>()) : ",";
+      }
+    }
+    csv += "\n";
+  }
+  if (f.out.empty())
+    std::cout << csv;
+  else
+    write_file_atomically(f.out, csv, "--out");
+  return 0;
+}
+
+}  // namespace
+
+std::vector<Command> add_db_commands(CLI::App& app) {
+  auto f = std::make_shared<DbFlags>();
+  CLI::App* db = app.add_subcommand("db", "inspect and combine results databases");
+  db->require_subcommand(1);
+  CLI::App* list = db->add_subcommand("list", "one line per record");
+  list->add_option("DB", f->db, "database")->required();
+  CLI::App* show = db->add_subcommand("show", "print one record");
+  show->add_option("DB", f->db, "database")->required();
+  show->add_option("KEY", f->key, "index from `db list`, or the record's key")->required();
+  CLI::App* merge = db->add_subcommand("merge", "fold databases into DEST (no duplicates)");
+  merge->add_option("DEST", f->db, "destination database (created if missing)")->required();
+  merge->add_option("SOURCES", f->sources, "databases to fold in")->required();
+  merge->add_option("--spec", f->spec,
+                    "then list the jobs of this sweep that DEST lacks or holds failed; exit 1 if any");
+  CLI::App* csv = db->add_subcommand("export-csv", "observables of every record as CSV");
+  csv->add_option("DB", f->db, "database")->required();
+  csv->add_option("--out", f->out, "CSV path (default: standard output)");
+  return {{list, [f] { return db_list(*f); }},
+          {show, [f] { return db_show(*f); }},
+          {merge, [f] { return db_merge(*f); }},
+          {csv, [f] { return db_export_csv(*f); }}};
+}
+
+}  // namespace grainflow::cli
