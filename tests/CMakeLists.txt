@@ -26,3 +26,8 @@ add_test(NAME cli.faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_faults.sh $
 add_test(NAME cli.two_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/two_writers.sh $<TARGET_FILE:grainflow>)
 # a sweep split with --shard k/n and merged equals the unsharded one; bad --shard is refused
 add_test(NAME cli.shard_merge COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge.sh $<TARGET_FILE:grainflow>)
+# every command that reads a database refuses a missing path, a directory, an empty file and a
+# non-database with exit 2, naming the path and the reason, leaving no file behind
+add_test(NAME cli.read_refusals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/read_refusals.sh $<TARGET_FILE:grainflow>)
+# `run` and a sweep's jobs predict their cost and wall time, then print progress with an ETA
+add_test(NAME cli.run_progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_progress.sh $<TARGET_FILE:grainflow>)

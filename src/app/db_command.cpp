@@ -20,13 +20,13 @@ struct DbFlags {
 };
 
 void merge_into(ResultsDatabase& dest, const std::string& src) {
-  const std::size_t taken = dest.merge_from(read_database(src));
+  const std::size_t taken = dest.merge_from(read_existing_database(src, "SOURCES"));
   std::fprintf(stderr, "grainflow db: merged %zu records of %s into %s\n", taken, src.c_str(), dest.path().c_str());
 }
 
 // one line per record: status, state point, seed, and the paper's observables
 int db_list(const DbFlags& f) {
-  const nlohmann::json db = ResultsDatabase(f.db).read();
+  const nlohmann::json db = read_existing_database(f.db, "DB");
   std::size_t k = 0;
   for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k) {
     const auto& r = it.value();
@@ -49,7 +49,7 @@ int db_list(const DbFlags& f) {
 }
 
 int db_show(const DbFlags& f) {
-  const nlohmann::json db = ResultsDatabase(f.db).read();
+  const nlohmann::json db = read_existing_database(f.db, "DB");
   std::size_t k = 0;
   for (auto it = db["records"].begin(); it != db["records"].end(); ++it, ++k)
     if (it.key() == f.key || std::to_string(k) == f.key) {
@@ -62,8 +62,14 @@ int db_show(const DbFlags& f) {
 // fold the sources into DEST; with --spec, then list the sweep's jobs DEST does not hold completed
 int db_merge(const DbFlags& f) {
   const SweepSpec sweep = f.spec.empty() ? SweepSpec{} : load_sweep(f.spec);
-  for (const std::string& src : f.sources)  // a missing source is a typo, not an empty database
-    if (!std::filesystem::exists(src)) throw InputError("SOURCES", "no database " + src);
+  // every source must be a database (a missing one is a typo, not an empty database), and
+  // all are checked before DEST is touched
+  for (const std::string& src : f.sources) read_existing_database(src, "SOURCES");
+  // DEST may start from nothing, and says so first
+  if (!std::filesystem::exists(f.db))
+    std::fprintf(stderr, "grainflow db: %s does not exist yet: starting it from nothing\n", f.db.c_str());
+  else
+    read_existing_database(f.db, "DEST");  // an existing DEST must be a database too
   ResultsDatabase dest(f.db);
   for (const std::string& src : f.sources) merge_into(dest, src);
   if (f.spec.empty()) return 0;
@@ -82,7 +88,7 @@ int db_merge(const DbFlags& f) {
 }
 
 int db_export_csv(const DbFlags& f) {
-  const nlohmann::json db = ResultsDatabase(f.db).read();
+  const nlohmann::json db = read_existing_database(f.db, "DB");
   const std::vector<std::string> obs = {"F",
                                         "F_abs",
                                         "mean_abs_fy",

@@ -19,8 +19,8 @@ struct FitFlags {
 
 int fit_command(const FitFlags& f) {
   if (f.bootstrap < 0 || f.bootstrap > 1000000) throw InputError("--bootstrap", "must be in [0, 1e6]");
+  const nlohmann::json db = read_existing_database(f.db, "--db");  // before --json is probed
   if (!f.json.empty()) require_writable(f.json, "--json");
-  const nlohmann::json db = ResultsDatabase(f.db).read();
   const nlohmann::json fit = fit_paper_laws(db, f.bootstrap);
   std::cout << fit_table(fit);
   if (!f.json.empty()) write_file_atomically(f.json, fit.dump(2) + "\n", "--json");

@@ -1,23 +1,124 @@
 // `grainflow run`: one (I, K) state point to its JSON record.
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "cli.hpp"
+#include "grainflow/core/input_error.hpp"
 #include "grainflow/sim/state_io.hpp"
+#include "grainflow/sweep/run_watch.hpp"
 
 namespace grainflow::cli {
 
 namespace {
 
-int run_command(RunFlags& f) {
+struct RunCommandFlags {
+  RunFlags run;
+  double progress_interval_s = 30.0;
+};
+
+// Messages on stderr: whole lines, and on a terminal one live progress line redrawn in place
+// (cleared before the next whole line).
+class Reporter {
+ public:
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  void line(const std::string& s) {
+    std::lock_guard<std::mutex> g(m_);
+    std::fprintf(stderr, "%sgrainflow: %s\n", live_ ? "\r\033[K" : "", s.c_str());
+    live_ = false;
+  }
+  void live(const std::string& s) {
+    std::lock_guard<std::mutex> g(m_);
+    std::fprintf(stderr, "\r\033[Kgrainflow: %s", s.c_str());
+    std::fflush(stderr);
+    live_ = true;
+  }
+  ~Reporter() {
+    if (live_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::mutex m_;
+  bool live_ = false;
+};
+
+// A thread that watches a run's counters: the wall time predicted from the rate of its first
+// steps, then a progress line with the ETA every `interval_s` (every second, in place, on a
+// terminal). Stopped and joined when it goes out of scope.
+class ProgressThread {
+ public:
+  ProgressThread(const ShearRunSpec& spec, const RunCounters& counters, Reporter& out, double interval_s)
+      : watch_(spec, counters), out_(out) {
+    out_.line(watch_.prediction());
+    thread_ = std::thread([this, interval_s] {
+      using Clock = RunWatch::Clock;
+      const double every = out_.tty ? 1.0 : interval_s;
+      const auto start = Clock::now();
+      auto last = start;
+      bool predicted = false;
+      std::unique_lock<std::mutex> lock(m_);
+      while (!stop_) {
+        cv_.wait_for(lock, std::chrono::milliseconds(100));
+        const auto now = Clock::now();
+        if (auto m = watch_.first_rate(now)) {
+          out_.line(*m);
+          predicted = true;
+        }
+        // progress lines follow the prediction (or, if no step has run yet, come anyway after 10 s)
+        if ((predicted || std::chrono::duration<double>(now - start).count() >= 10.0) &&
+            std::chrono::duration<double>(now - last).count() >= every) {
+          last = now;
+          const std::string p = watch_.progress_line(now);
+          out_.tty ? out_.live(p) : out_.line(p);
+        }
+      }
+    });
+  }
+  ~ProgressThread() {
+    {
+      std::lock_guard<std::mutex> g(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  ProgressThread(const ProgressThread&) = delete;
+  ProgressThread& operator=(const ProgressThread&) = delete;
+
+ private:
+  RunWatch watch_;
+  Reporter& out_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+int run_command(RunCommandFlags& rf) {
+  RunFlags& f = rf.run;
   finish_spec(f);
+  if (!(rf.progress_interval_s >= 0.1 && rf.progress_interval_s <= 3600.0))
+    throw InputError("--progress-interval", "must be in [0.1, 3600] seconds");
   require_writable(f.out, "--out");  // refuse before any work, leave nothing behind
   if (!f.spec.snapshot.empty()) require_writable(f.spec.snapshot, "--snapshot");
   if (f.spec.failure_state.empty()) f.spec.failure_state = f.out + ".failed-state.json";  // if it blows up
-  const nlohmann::json result = run_replicas(f.spec, progress_for(f));
+  nlohmann::json result;
+  if (f.quiet) {
+    result = run_replicas(f.spec);
+  } else {
+    Reporter out;
+    RunCounters counters;
+    f.spec.counters = &counters;
+    ProgressThread watch(f.spec, counters, out, rf.progress_interval_s);
+    result = run_replicas(f.spec, [&out](const std::string& m) { out.line(m); });
+  }
   write_file_atomically(f.out, result.dump(2) + "\n", "--out");
   if (!f.quiet) {
     const auto& o = result["observables"];
@@ -42,7 +143,8 @@ int run_command(RunFlags& f) {
 }  // namespace
 
 Command add_run_command(CLI::App& app) {
-  auto f = std::make_shared<RunFlags>();
+  auto rf = std::make_shared<RunCommandFlags>();
+  RunFlags* f = &rf->run;
   f->spec.strain = 15.0;  // the paper samples 15 strain units
   f->spec.threads = std::max(1, omp_get_num_procs());
   CLI::App* run = app.add_subcommand("run", "simulate one (I, K) state point and write its JSON record");
@@ -67,7 +169,10 @@ Command add_run_command(CLI::App& app) {
   run->add_option("--replicas", s.replicas,
                   "independent seeds seed, seed+1, ... averaged; their scatter is the error, in [1, 1000]")
       ->capture_default_str();
-  return {run, [f] { return run_command(*f); }};
+  run->add_option("--progress-interval", rf->progress_interval_s,
+                  "seconds between progress lines (with the ETA) when stderr is not a terminal, in [0.1, 3600]")
+      ->capture_default_str();
+  return {run, [rf] { return run_command(*rf); }};
 }
 
 }  // namespace grainflow::cli

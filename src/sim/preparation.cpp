@@ -62,7 +62,8 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
   return gas;
 }
 
-CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits) {
+CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits,
+                                       std::atomic<std::int64_t>* steps_done) {
   sim.set_shear_rate(0.0);
   sim.set_control(CellControl::IsotropicXY);
   PressureControl pc = sim.params().pressure;
@@ -78,6 +79,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
     double sxx = 0.0, syy = 0.0;
     for (std::int64_t k = 0; k < window_steps; ++k) {
       sim.step();
+      if (steps_done) steps_done->store(sim.steps() - s0, std::memory_order_relaxed);
       const Stress s = sim.stress();
       sxx += s.xx;
       syy += s.yy;

@@ -212,7 +212,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     say("compressing " + std::to_string(spec.n) + " disks to P");
     CompressionReport rep;
     try {
-      rep = compress_to_pressure(*sim, 2000.0, health_limits(spec));
+      rep = compress_to_pressure(*sim, 2000.0, health_limits(spec),
+                                 spec.counters ? &spec.counters->preparation_steps : nullptr);
     } catch (const SimulationError& e) {
       stop_blown_up(*sim, spec, std::string("during compression: ") + e.what());
     }
@@ -252,6 +253,11 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   };
   const double gd = spec.inertial_number;  // I = gammadot t_i with t_i = d sqrt(rho/P) = 1
   const SimParams params = sim_params(spec);
+  if (spec.counters) {  // a new run: nothing done yet (runs_done counts on)
+    spec.counters->preparation_steps.store(0, std::memory_order_relaxed);
+    spec.counters->shear_steps.store(0, std::memory_order_relaxed);
+    spec.counters->shear_steps_max.store(0, std::memory_order_relaxed);
+  }
   nlohmann::json prep_json;
   std::unique_ptr<Simulation> sim;
   std::unique_ptr<FlowMeasurement> meas_ptr;
@@ -303,6 +309,10 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   const auto steps_for = [&](double strain) { return static_cast<std::int64_t>(std::ceil(strain / (gd * dt))); };
   say("shearing at I = " + std::to_string(spec.inertial_number) + ", dt = " + std::to_string(dt) + ", " +
       std::to_string(steps_for(max_strain)) + " steps at most");
+  if (spec.counters) {
+    spec.counters->shear_steps.store(k0, std::memory_order_relaxed);
+    spec.counters->shear_steps_max.store(steps_for(max_strain), std::memory_order_relaxed);
+  }
   const auto t_shear = std::chrono::steady_clock::now();
   auto last_checkpoint = t_shear;
   std::string stop_reason = adaptive ? "max_strain reached" : "strain reached";
@@ -328,6 +338,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
         if (h.overlap.fraction > worst.overlap.fraction) worst.overlap = h.overlap;
         worst.kinetic_stress = std::max(worst.kinetic_stress, h.kinetic_stress);
       }
+      if (spec.counters && k % 16 == 0) spec.counters->shear_steps.store(k, std::memory_order_relaxed);
       if (spec.progress && k % 1024 == 0)
         spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
       if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
@@ -373,6 +384,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   }
   const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
+  if (spec.counters) spec.counters->runs_done.fetch_add(1, std::memory_order_relaxed);
   if (!spec.checkpoint.empty()) std::filesystem::remove(spec.checkpoint);  // the run is complete
   if (!spec.snapshot.empty()) write_snapshot(*sim, spec.snapshot);
   const std::size_t cut = meas.steady_start();

@@ -69,6 +69,30 @@ nlohmann::json read_unlocked(const std::string& path) {
 
 nlohmann::json read_database(const std::string& path) { return read_unlocked(path); }
 
+nlohmann::json read_existing_database(const std::string& path, const std::string& field) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw InputError(field, path + " does not exist (no database there)");
+  if (fs::is_directory(st)) throw InputError(field, path + " is a directory, not a database file");
+  std::ifstream in(path);
+  if (!in) throw InputError(field, "cannot read " + path + ": " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(field, path + " is empty, not a " + std::string(kDatabaseSchema) + " database");
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded())
+    throw InputError(field, path + " is not a " + std::string(kDatabaseSchema) + " database (not valid JSON)");
+  const bool is_db = j.is_object() && j.contains("schema") && j["schema"] == kDatabaseSchema && j.contains("records") &&
+                     j["records"].is_object();
+  if (!is_db)
+    throw InputError(field, path + " is not a " + std::string(kDatabaseSchema) + " database (no \"schema\": \"" +
+                                kDatabaseSchema + "\" with \"records\")");
+  return j;
+}
+
 bool is_completed(const nlohmann::json& record) {
   return record.is_object() && record.value("status", "") == "completed";
 }

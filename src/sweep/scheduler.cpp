@@ -8,12 +8,15 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/stop_request.hpp"
 #include "grainflow/sweep/results_database.hpp"
+#include "grainflow/sweep/run_watch.hpp"
 
 namespace grainflow {
 
@@ -36,9 +39,10 @@ std::string checkpoint_path(const std::string& db_path, const std::string& key) 
 }
 
 nlohmann::json run_job(const SweepJob& job, int threads, const std::string& checkpoint, double interval,
-                       std::atomic<double>* progress, double& wall) {
+                       std::atomic<double>* progress, RunCounters* counters, double& wall) {
   ShearRunSpec spec = job.spec;
   spec.progress = progress;
+  spec.counters = counters;
   spec.threads = threads;
   spec.checkpoint = checkpoint;
   spec.checkpoint_interval_s = interval;
@@ -71,7 +75,10 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   auto say = [&](const std::string& s) {
     if (opt.progress) opt.progress(s);
   };
-  ResultsDatabase db(opt.db_path);
+  const bool fresh = !std::filesystem::exists(opt.db_path);
+  ResultsDatabase db(opt.db_path);  // refuses an unwritable path or a file that is not a database
+  // a sweep may start its database from nothing, and says so first
+  if (fresh) say(opt.db_path + " does not exist yet: starting it from nothing");
   std::filesystem::create_directories(opt.db_path + ".checkpoints");
   // what is done already: in this database, or in the read-only ones (a shard skips what the
   // merged database holds)
@@ -104,6 +111,9 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   std::condition_variable done_cv;
   // progress: each job's fraction done, and the predicted cost of what is finished
   std::vector<std::atomic<double>> progress(sweep.jobs.size());
+  // and each job's counters, watched while it runs: its predicted cost, then its first steps' rate
+  std::vector<RunCounters> counters(sweep.jobs.size());
+  std::map<const SweepJob*, std::unique_ptr<RunWatch>> watches;
   const SweepJob* queue_base = sweep.jobs.data();
   std::vector<const SweepJob*> running;
   double total_cost = 0.0, done_cost = 0.0;
@@ -135,10 +145,14 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       running.push_back(job);
       const std::string checkpoint = checkpoint_path(db.path(), job->key);
       if (std::filesystem::exists(checkpoint)) say("resuming " + describe(*job) + " from its checkpoint");
+      const std::size_t index = static_cast<std::size_t>(job - queue_base);
+      watches[job] = std::make_unique<RunWatch>(job->spec, counters[index]);
+      say("starting " + describe(*job) + " on " + std::to_string(share) + " thread(s): " + watches[job]->prediction());
       workers.emplace_back([&, job, share, checkpoint] {
         double wall = 0.0;
         const nlohmann::json rec = run_job(*job, share, checkpoint, opt.checkpoint_interval_s,
-                                           &progress[static_cast<std::size_t>(job - queue_base)], wall);
+                                           &progress[static_cast<std::size_t>(job - queue_base)],
+                                           &counters[static_cast<std::size_t>(job - queue_base)], wall);
         std::string db_error;
         const bool interrupted = rec["status"] == "interrupted";
         try {
@@ -151,6 +165,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         ++finished;
         done_cost += job->predicted_cost;
         running.erase(std::find(running.begin(), running.end(), job));
+        watches.erase(job);
         rep.busy_thread_s += wall * share;
         const bool ok = rec["status"] == "completed" && db_error.empty();
         (interrupted ? rep.interrupted : ok ? rep.completed : rep.failed) += 1;
@@ -169,6 +184,13 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       });
     }
     done_cv.wait_for(lock, std::chrono::seconds(1));
+    // each running job, once: the wall time predicted from the rate of its first steps
+    for (const SweepJob* j : running)
+      if (auto w = watches.find(j); w != watches.end())
+        if (auto line = w->second->first_rate(std::chrono::steady_clock::now())) {
+          if (tty && opt.progress) std::fprintf(stderr, "\r\033[K");
+          say(describe(*j) + ": " + *line);
+        }
     // a live line on a terminal, a plain line every 30 s otherwise: done/total, running jobs
     // with their progress, and an ETA from the cost model and the throughput so far
     const auto now = std::chrono::steady_clock::now();

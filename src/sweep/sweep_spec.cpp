@@ -1,5 +1,6 @@
 #include "grainflow/sweep/sweep_spec.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
@@ -57,11 +58,23 @@ std::vector<double> numbers(const nlohmann::json& j, const std::string& field, c
 
 nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s); }
 
-double predicted_particle_steps(const ShearRunSpec& s) {
+double predicted_preparation_steps(const ShearRunSpec& s) {
+  if (!s.prepared_in.empty()) return 0.0;  // a saved packing is loaded, not made
+  const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
+  // the compression's time grows with N (docs/performance.md): 22.0 t_i at N = 10^3, 34.0 at
+  // 10^4, more than 45.5 at 10^5 (K = 1e-3, n_c = 50; it ends when the grains are at rest at P)
+  const double t_compress = std::max(15.0, 22.0 + 12.0 * std::log10(static_cast<double>(s.n) / 1000.0));
+  return t_compress / dt;
+}
+
+double predicted_shear_steps(const ShearRunSpec& s) {
   const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
   const double strain = s.target_error > 0.0 ? s.max_strain : s.strain;
-  const double steps = 30.0 / dt + strain / (s.inertial_number * dt);
-  return static_cast<double>(s.n) * steps;
+  return strain / (s.inertial_number * dt);
+}
+
+double predicted_particle_steps(const ShearRunSpec& s) {
+  return static_cast<double>(s.n) * (predicted_preparation_steps(s) + predicted_shear_steps(s));
 }
 
 SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -93,4 +94,35 @@ TEST(ResultsDatabase, ReadingNeedsNoWriteAccessAndAMissingFileIsEmpty) {
 
 TEST(ResultsDatabase, UnwritablePathIsRefusedUpFront) {
   EXPECT_THROW(ResultsDatabase("/proc/no-such-dir/db.json"), InputError);
+}
+
+TEST(ResultsDatabase, ReadExistingRefusesMissingDirectoryEmptyAndForeignFilesNamingPathAndReason) {
+  const std::string dir = testing::TempDir() + "/read_existing";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/sub");
+  std::ofstream(dir + "/empty.json") << "  \n";
+  std::ofstream(dir + "/other.json") << R"({"schema": "grainflow.run/1", "records": {}})";
+  std::ofstream(dir + "/schema_number.json") << R"({"schema": 1, "records": {}})";
+  std::ofstream(dir + "/text.json") << "hello";
+  std::ofstream(dir + "/good.json") << R"({"schema": "grainflow.db/1", "records": {"k": {"status": "completed"}}})";
+  auto error_of = [](const std::string& path) {
+    try {
+      read_existing_database(path, "DB");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of(dir + "/missing.json"), "DB: " + dir + "/missing.json does not exist (no database there)");
+  EXPECT_EQ(error_of(dir + "/sub"), "DB: " + dir + "/sub is a directory, not a database file");
+  EXPECT_EQ(error_of(dir + "/empty.json"), "DB: " + dir + "/empty.json is empty, not a grainflow.db/1 database");
+  EXPECT_EQ(error_of("/dev/null"), "DB: /dev/null is empty, not a grainflow.db/1 database");
+  for (const char* f : {"/other.json", "/schema_number.json", "/text.json"})
+    EXPECT_NE(error_of(dir + f).find(dir + f + " is not a grainflow.db/1 database"), std::string::npos)
+        << error_of(dir + f);
+  EXPECT_EQ(read_existing_database(dir + "/good.json", "DB")["records"].size(), 1u);
+  // nothing was made beside the files read (no lock, no directory)
+  EXPECT_FALSE(std::filesystem::exists(dir + "/missing.json.lock"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/good.json.lock"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/missing.json"));
 }

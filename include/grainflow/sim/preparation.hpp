@@ -1,6 +1,7 @@
 #pragma once
 // Initial state: random non-overlapping disks (random sequential addition in a square cell),
 // compressed isotropically to the target pressure with the same contact law, at rest.
+#include <atomic>
 #include <cstdint>
 
 #include "grainflow/sim/health_check.hpp"
@@ -37,8 +38,10 @@ struct CompressionReport {
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
 // window of 2 t_i, are within 1% of P and the grains are nearly at rest (kinetic energy per
 // grain < 1e-5 P d^2), or max_time passes. The state's health is checked every window: a
-// blow-up throws SimulationError with the diagnostic.
-CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {});
+// blow-up throws SimulationError with the diagnostic. If `steps_done` is given, the steps made
+// so far are stored in it after every step (for a watcher on another thread).
+CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {},
+                                       std::atomic<std::int64_t>* steps_done = nullptr);
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
 // rotation -gd/2 are added to the grains, the height control takes over.

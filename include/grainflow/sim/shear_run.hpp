@@ -13,6 +13,15 @@
 
 namespace grainflow {
 
+// How far a run has got, for a watcher on another thread (relaxed atomics: each is a count
+// that only grows during a run; run_shear resets them when it starts).
+struct RunCounters {
+  std::atomic<std::int64_t> preparation_steps{0};  // compression steps done
+  std::atomic<std::int64_t> shear_steps{0};        // shear steps done (counting those before a checkpoint)
+  std::atomic<std::int64_t> shear_steps_max{0};    // the shear's steps at most; 0 until it starts
+  std::atomic<int> runs_done{0};                   // runs finished (replicas count one each)
+};
+
 struct ShearRunSpec {
   double inertial_number = 0.1;  // I = gammadot t_i
   double softness = 1e-3;        // K = P d / k_n
@@ -43,6 +52,7 @@ struct ShearRunSpec {
   double max_overlap = 0.25;                // blow-up limit: overlap / smaller diameter (health_check.hpp)
   std::string failure_state;                // where a blown-up run saves its state (default: checkpoint + .failed.json)
   std::atomic<double>* progress = nullptr;  // if set: the fraction of the shear steps done
+  RunCounters* counters = nullptr;          // if set: updated as the run goes
 
   // Throws InputError naming the flag and its allowed range.
   void validate() const;

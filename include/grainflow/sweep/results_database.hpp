@@ -33,6 +33,12 @@ class ResultsDatabase {
 // atomically, so a reader sees one whole version); an empty one if the file does not exist
 nlohmann::json read_database(const std::string& path);
 
+// a database that must be there, for the commands that only read one (db list|show|merge's
+// sources|export-csv|compare, fit): an InputError naming `field` and the path for a path that
+// does not exist, a directory, an empty file, or a file that is not a grainflow.db/1 database.
+// Read without its lock, so nothing is created beside it.
+nlohmann::json read_existing_database(const std::string& path, const std::string& field);
+
 // a record counts as done when its status is "completed"
 bool is_completed(const nlohmann::json& record);
 // whether a database's "records" hold a completed record under `key`

@@ -29,8 +29,13 @@ SweepSpec load_sweep(const std::string& path);
 nlohmann::json job_parameters(const ShearRunSpec& s);
 
 // Predicted particle-steps of a job: N (steps of compression + steps of shear), with
-// dt = t_c(two d = 0.8 disks) / n_c, compression ~ 30 t_i (measured: 22-34 t_i) and the
-// shear strain / (I dt). For a target-error run the upper bound max_strain is used.
+// dt = t_c(two d = 0.8 disks) / n_c, a compression of 22 + 12 log10(N / 10^3) t_i (at least
+// 15; measured: 22.0 t_i at N = 10^3, 34.0 at 10^4, more than 45.5 at 10^5) and the shear
+// strain / (I dt). For a target-error run the upper bound max_strain is used; a run from a
+// saved packing (prepared_in) has no compression.
 double predicted_particle_steps(const ShearRunSpec& s);
+// its two parts, in steps
+double predicted_preparation_steps(const ShearRunSpec& s);
+double predicted_shear_steps(const ShearRunSpec& s);
 
 }  // namespace grainflow

@@ -1,0 +1,59 @@
+#pragma once
+// What a run will cost and how far it has got, in words for the user. Before it starts: the
+// predicted particle-steps of its preparation and of its shear (the cost model of
+// sweep_spec.hpp). Once its first steps have run: the wall time predicted at their rate. Then,
+// when asked: a progress line with an ETA. It only reads the run's RunCounters (shear_run.hpp),
+// from another thread; no physics here.
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "grainflow/sim/shear_run.hpp"
+
+namespace grainflow {
+
+struct RunCostPrediction {
+  double preparation_steps = 0.0;  // compression steps of one run
+  double shear_steps = 0.0;        // shear steps of one run (at most, for a target-error run)
+  double n = 0.0;                  // grains
+  int runs = 1;                    // replicas
+  double particle_steps() const { return n * (preparation_steps + shear_steps) * runs; }
+};
+RunCostPrediction predict_run_cost(const ShearRunSpec& spec);
+
+// "42 s", "12.3 min", "2.5 h"
+std::string human_duration(double seconds);
+
+class RunWatch {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // `first_steps_s`: the wall time over which the rate of the first steps is measured
+  RunWatch(const ShearRunSpec& spec, const RunCounters& counters, double first_steps_s = 1.0);
+
+  // before the run: "predicted 2.4e+07 particle-steps of preparation (compression, 24000 steps) and 1.4e+10 of shear
+  // (15 strain units, 1.4e+07 steps)"
+  std::string prediction() const;
+  // once, when the first steps have run for first_steps_s: "... particle-steps/s over the first 1.0 s: predicted wall
+  // time 12.3 min"; otherwise nothing
+  std::optional<std::string> first_rate(Clock::time_point now);
+  // "preparing: 12000 of about 24000 compression steps; 40 s so far, ETA 2.1 min" or "shearing: 35% (...)"
+  std::string progress_line(Clock::time_point now);
+
+  // particle-steps done since the run started, and still to do (predicted), as the counters say now
+  double done_particle_steps() const;
+  double left_particle_steps() const;
+
+ private:
+  double rate_now(Clock::time_point now);
+
+  RunCostPrediction cost_;
+  const RunCounters& counters_;
+  double first_steps_s_;
+  bool reported_first_ = false;
+  // the first moment steps were seen, and what was done then (a resumed run starts above 0)
+  std::optional<Clock::time_point> t_seen_;
+  double done_seen_ = 0.0;
+  Clock::time_point t_start_ = Clock::now();
+};
+
+}  // namespace grainflow

@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# Every command that reads a database (db list|show|merge|export-csv, fit, db compare) refuses
+# a path that does not exist, a directory, an empty file and a file that is not a database:
+# exit 2, one line naming the path and the reason, and no file left behind (no lock, no
+# output, no destination). Only a sweep's database and db merge's DEST may start from
+# nothing, and they say so on their first line.
+set -u
+bin=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+say() { echo "$1: $2"; }
+
+mkdir "$work/dir"
+: >"$work/empty.json"
+echo '{"records": {}}' >"$work/other.json"      # JSON, but no grainflow.db/1 schema
+echo 'not json at all' >"$work/text.json"
+echo '{"schema": "grainflow.db/1", "records": {}}' >"$work/good.json"
+
+# case name, path, the reason the message must hold
+cases=(
+  "missing|$work/missing.json|does not exist"
+  "directory|$work/dir|is a directory"
+  "empty|$work/empty.json|is empty"
+  "dev-null|/dev/null|is empty"
+  "not-a-database|$work/other.json|is not a grainflow.db/1 database"
+  "not-json|$work/text.json|is not a grainflow.db/1 database"
+)
+# each reading command, with @ where the path goes
+commands=(
+  "db list @"
+  "db show @ 0"
+  "db export-csv @ --out $work/out.csv"
+  "db merge $work/dest.json $work/good.json @"
+  "fit --db @ --json $work/fit.json"
+)
+
+listing() { (cd "$work" && find . | sort); }
+before=$(listing)
+null_lock_before=$([ -e /dev/null.lock ] && echo yes || echo no)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name path reason <<<"$c"
+  for cmd in "${commands[@]}"; do
+    # shellcheck disable=SC2086
+    msg=$("$bin" ${cmd//@/$path} 2>&1 >/dev/null)
+    rc=$?
+    lines=$(printf '%s\n' "$msg" | grep -c .)
+    if [ "$rc" -ne 2 ] || [ "$lines" -ne 1 ] || ! printf '%s' "$msg" | grep -qF -- "$path" ||
+      ! printf '%s' "$msg" | grep -qF -- "$reason"; then
+      say FAIL "$name: $cmd -> rc=$rc lines=$lines msg=[$msg]"
+      fail=1
+    else
+      say ok "$name: ${cmd%% @*} -> $msg"
+    fi
+    after=$(listing)
+    if [ "$after" != "$before" ]; then
+      say FAIL "$name: $cmd left files behind: $(diff <(echo "$before") <(echo "$after") | grep '^>' | tr '\n' ' ')"
+      fail=1
+      before=$after
+    fi
+  done
+done
+[ "$null_lock_before" = no ] && [ -e /dev/null.lock ] && { say FAIL "a lock was made beside /dev/null"; fail=1; }
+
+# db merge into a DEST that does not exist: it starts from nothing and says so first
+msg=$("$bin" db merge "$work/new.json" "$work/good.json" 2>&1 >/dev/null)
+rc=$?
+first=$(printf '%s\n' "$msg" | head -1)
+if [ "$rc" -ne 0 ] || ! printf '%s' "$first" | grep -q "new.json does not exist yet: starting it from nothing"; then
+  say FAIL "merge into a new DEST -> rc=$rc first line [$first]"
+  fail=1
+else
+  say ok "merge into a new DEST -> $first"
+fi
+# a DEST that exists but is not a database is refused, untouched
+cp "$work/other.json" "$work/other.before"
+msg=$("$bin" db merge "$work/other.json" "$work/good.json" 2>&1 >/dev/null)
+rc=$?
+if [ "$rc" -ne 2 ] || ! printf '%s' "$msg" | grep -q "DEST: .*other.json is not a grainflow.db/1 database" ||
+  ! cmp -s "$work/other.json" "$work/other.before"; then
+  say FAIL "merge into a non-database DEST -> rc=$rc msg=[$msg]"
+  fail=1
+else
+  say ok "merge into a non-database DEST -> $msg"
+fi
+# a sweep into a database that does not exist: says so on its first line
+echo '{"name": "r", "grid": {"I": [0.3], "K": [1e-3]}, "run": {"N": 100, "strain": 1}}' >"$work/spec.json"
+first=$("$bin" sweep "$work/spec.json" --dry-run --db "$work/fresh/db.json" 2>&1 | head -1)
+if ! printf '%s' "$first" | grep -q "fresh/db.json does not exist yet: starting it from nothing"; then
+  say FAIL "sweep into a new database: first line [$first]"
+  fail=1
+else
+  say ok "sweep into a new database -> $first"
+fi
+
+[ "$fail" -eq 0 ] && echo "read refusals: every unreadable database refused, nothing left behind"
+exit $fail

@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include "grainflow/sweep/run_watch.hpp"
+#include "grainflow/sweep/sweep_spec.hpp"
+
+using namespace grainflow;
+
+namespace {
+ShearRunSpec spec_of(std::size_t n, int replicas = 1) {
+  ShearRunSpec s;
+  s.n = n;
+  s.inertial_number = 0.1;
+  s.strain = 2.0;
+  s.replicas = replicas;
+  return s;
+}
+using Clock = RunWatch::Clock;
+Clock::time_point at(Clock::time_point t0, double s) {
+  return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+}  // namespace
+
+TEST(RunWatch, PredictionSplitsTheCostModelIntoPreparationAndShear) {
+  const ShearRunSpec s = spec_of(1000);
+  const RunCostPrediction c = predict_run_cost(s);
+  EXPECT_DOUBLE_EQ(c.n * (c.preparation_steps + c.shear_steps), predicted_particle_steps(s));
+  ShearRunSpec loaded = s;
+  loaded.prepared_in = "pack.json";  // a loaded packing is not compressed again
+  EXPECT_EQ(predict_run_cost(loaded).preparation_steps, 0.0);
+  RunCounters counters;
+  const std::string line = RunWatch(s, counters).prediction();
+  EXPECT_EQ(line.rfind("predicted ", 0), 0u) << line;
+  EXPECT_NE(line.find("particle-steps of preparation"), std::string::npos) << line;
+  EXPECT_NE(line.find(" of shear ("), std::string::npos) << line;
+}
+
+TEST(RunWatch, FirstRateIsReportedOnceAfterTheFirstStepsAndPredictsTheWholeRun) {
+  const ShearRunSpec s = spec_of(1000);
+  const RunCostPrediction c = predict_run_cost(s);
+  RunCounters counters;
+  RunWatch w(s, counters, 1.0);
+  const auto t0 = Clock::now();
+  EXPECT_FALSE(w.first_rate(t0));  // nothing has run
+  counters.preparation_steps = 100;
+  EXPECT_FALSE(w.first_rate(at(t0, 0.1)));  // steps seen: the measurement starts here
+  counters.preparation_steps = 600;
+  EXPECT_FALSE(w.first_rate(at(t0, 0.6)));  // less than 1 s of them
+  counters.preparation_steps = 1100;        // 1000 steps of 1000 grains in 1 s: 1e6 particle-steps/s
+  const auto line = w.first_rate(at(t0, 1.1));
+  ASSERT_TRUE(line);
+  EXPECT_NE(line->find("1e+06 particle-steps/s over the first 1.0 s"), std::string::npos) << *line;
+  EXPECT_NE(line->find("predicted wall time " + human_duration(c.particle_steps() / 1e6)), std::string::npos) << *line;
+  EXPECT_FALSE(w.first_rate(at(t0, 5.0)));  // once only
+}
+
+TEST(RunWatch, WorkLeftFollowsThePhaseAndTheReplicas) {
+  const ShearRunSpec s = spec_of(100, 2);
+  const RunCostPrediction c = predict_run_cost(s);
+  RunCounters counters;
+  RunWatch w(s, counters);
+  EXPECT_DOUBLE_EQ(w.left_particle_steps(), c.particle_steps());
+  counters.preparation_steps = 10;  // preparing the first replica
+  EXPECT_DOUBLE_EQ(w.left_particle_steps(), c.particle_steps() - 100.0 * 10);
+  counters.shear_steps_max = 500;  // shearing: what is left is the counted shear, not the model
+  counters.shear_steps = 200;
+  EXPECT_DOUBLE_EQ(w.left_particle_steps(), 100.0 * (300 + c.preparation_steps + c.shear_steps));
+  counters.runs_done = 1;  // the second replica starts afresh
+  counters.preparation_steps = 0;
+  counters.shear_steps = 0;
+  counters.shear_steps_max = 0;
+  EXPECT_DOUBLE_EQ(w.left_particle_steps(), 100.0 * (c.preparation_steps + c.shear_steps));
+  counters.runs_done = 2;
+  EXPECT_EQ(w.left_particle_steps(), 0.0);
+}
+
+TEST(RunWatch, ProgressLineNamesThePhaseAndAnEta) {
+  const ShearRunSpec s = spec_of(1000);
+  RunCounters counters;
+  RunWatch w(s, counters);
+  const auto t0 = Clock::now();
+  EXPECT_NE(w.progress_line(t0).find("ETA unknown"), std::string::npos);
+  counters.preparation_steps = 50;
+  w.progress_line(at(t0, 1.0));
+  counters.preparation_steps = 1050;
+  const std::string prep = w.progress_line(at(t0, 2.0));
+  EXPECT_EQ(prep.rfind("preparing: 1050 of about ", 0), 0u) << prep;
+  EXPECT_EQ(prep.find("ETA unknown"), std::string::npos) << prep;
+  counters.preparation_steps = static_cast<std::int64_t>(predict_run_cost(s).preparation_steps) + 10;
+  const std::string past = w.progress_line(at(t0, 2.5));
+  EXPECT_NE(past.find(" compression steps, past the "), std::string::npos) << past;
+  EXPECT_NE(past.find("ETA at least "), std::string::npos) << past;
+  counters.shear_steps_max = 4000;
+  counters.shear_steps = 1000;
+  const std::string shear = w.progress_line(at(t0, 3.0));
+  EXPECT_EQ(shear.rfind("shearing: 25% (1000 of 4000 steps); ", 0), 0u) << shear;
+  EXPECT_NE(shear.find(", ETA "), std::string::npos) << shear;
+}
+
+TEST(RunWatch, DurationsReadAsSecondsMinutesOrHours) {
+  EXPECT_EQ(human_duration(42.4), "42 s");
+  EXPECT_EQ(human_duration(738), "12.3 min");
+  EXPECT_EQ(human_duration(9000), "2.5 h");
+  EXPECT_EQ(human_duration(-1), "unknown");
+}
