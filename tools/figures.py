@@ -38,10 +38,15 @@ def val(q, name):
     return o.get("value"), o.get("stderr")
 
 
+# no volatile metadata (creation date, matplotlib version): the same data give the same bytes,
+# so redrawing a committed figure leaves the checkout clean
+METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "Producer": None, "Creator": None}}
+
+
 def save(fig, outdir, name):
     fig.tight_layout()
     for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(outdir, f"{name}.{ext}"))
+        fig.savefig(os.path.join(outdir, f"{name}.{ext}"), metadata=METADATA[ext])
     plt.close(fig)
     print(f"figures: wrote {outdir}/{name}.png/.pdf")
 

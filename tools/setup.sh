@@ -2,6 +2,7 @@
 # Install what grainflow needs from Debian's packages (only what is missing), then build it.
 #   tools/setup.sh                 # release build in build/
 #   BUILD_DIR=b CMAKE_ARGS="-DGRAINFLOW_WERROR=ON" tools/setup.sh
+#   BUILD_TARGET=grainflow tools/setup.sh   # only the command line (not the tests or benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
@@ -21,5 +22,6 @@ fi
 
 # shellcheck disable=SC2086
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
-cmake --build "$build_dir" -j "$(nproc)"
-echo "setup: built $build_dir/grainflow" >&2
+# shellcheck disable=SC2086
+cmake --build "$build_dir" -j "$(nproc)" ${BUILD_TARGET:+--target $BUILD_TARGET}
+echo "setup: built ${BUILD_TARGET:-everything} in $build_dir" >&2

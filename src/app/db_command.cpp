@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/fit/compare.hpp"
 #include "grainflow/sim/state_io.hpp"
 #include "grainflow/sweep/results_database.hpp"
 #include "grainflow/sweep/sweep_spec.hpp"
@@ -17,6 +18,8 @@ namespace {
 struct DbFlags {
   std::string db, key, out, spec;
   std::vector<std::string> sources;
+  std::string other;  // compare: B
+  CompareOptions compare;
 };
 
 void merge_into(ResultsDatabase& dest, const std::string& src) {
@@ -128,6 +131,18 @@ int db_export_csv(const DbFlags& f) {
   return 0;
 }
 
+// A against B, point by point and law by law; exit 0 if they agree within errors, 1 if not
+int db_compare(const DbFlags& f) {
+  if (!(f.compare.z_limit > 0.0)) throw InputError("--z", "must be > 0");
+  if (!(f.compare.rms_limit > 0.0)) throw InputError("--rms", "must be > 0");
+  const nlohmann::json a = read_existing_database(f.db, "A"), b = read_existing_database(f.other, "B");
+  if (!f.out.empty()) require_writable(f.out, "--json");
+  const nlohmann::json c = compare_databases(a, b, f.compare);
+  std::cout << compare_report(c, f.db, f.other);
+  if (!f.out.empty()) write_file_atomically(f.out, c.dump(2) + "\n", "--json");
+  return c["agree"].get<bool>() ? 0 : 1;
+}
+
 }  // namespace
 
 std::vector<Command> add_db_commands(CLI::App& app) {
@@ -147,7 +162,16 @@ std::vector<Command> add_db_commands(CLI::App& app) {
   CLI::App* csv = db->add_subcommand("export-csv", "observables of every record as CSV");
   csv->add_option("DB", f->db, "database")->required();
   csv->add_option("--out", f->out, "CSV path (default: standard output)");
+  CLI::App* compare = db->add_subcommand(
+      "compare", "two databases of one grid: z per state point and observable, the fitted laws' intervals, a verdict");
+  compare->add_option("A", f->db, "database, e.g. the committed reference results/reference/quick.json")->required();
+  compare->add_option("B", f->other, "database, e.g. your own results/quick.json")->required();
+  compare->add_option("--z", f->compare.z_limit, "a point's observable differs beyond this |z|")->capture_default_str();
+  compare->add_option("--rms", f->compare.rms_limit, "an observable differs when its rms z exceeds this")
+      ->capture_default_str();
+  compare->add_option("--json", f->out, "also write the comparison as JSON");
   return {{list, [f] { return db_list(*f); }},
+          {compare, [f] { return db_compare(*f); }},
           {show, [f] { return db_show(*f); }},
           {merge, [f] { return db_merge(*f); }},
           {csv, [f] { return db_export_csv(*f); }}};

@@ -33,6 +33,8 @@ commands=(
   "db export-csv @ --out $work/out.csv"
   "db merge $work/dest.json $work/good.json @"
   "fit --db @ --json $work/fit.json"
+  "db compare @ $work/good.json --json $work/cmp.json"
+  "db compare $work/good.json @ --json $work/cmp.json"
 )
 
 listing() { (cd "$work" && find . | sort); }

@@ -1,0 +1,29 @@
+#pragma once
+// Two results databases of one grid against each other (`grainflow db compare A B`, and the end
+// of `grainflow reproduce` against the committed reference). For every state point (I, K) both
+// hold completed, and each observable, z = (b - a) / hypot(stderr_a, stderr_b); per observable
+// the rms and largest |z| (an rms of about 1 when the error bars are right and nothing moved);
+// the paper's laws fitted to each, parameter by parameter, with whether their 95% intervals
+// overlap; and a verdict. Several seeds of one point are averaged first (their standard errors
+// combined as for a mean). No physics here: it reads database JSON.
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace grainflow {
+
+struct CompareOptions {
+  double z_limit = 5.0;    // a point's observable "differs" beyond this |z|
+  double rms_limit = 2.0;  // an observable "differs" when its rms z over the points exceeds this
+  int bootstrap = 0;       // resamples of each fit (0: covariance intervals only)
+};
+
+// {"schema": "grainflow.compare/1", "points": {"common", "only_a", "only_b"}, "settings_differ": [...],
+//  "observables": {name: {"rms_z", "max_abs_z", "at": {I, K}, "n"}}, "beyond": [{I, K, observable, z, a, b}],
+//  "laws": [{law, parameter, a: {value, ci95_low, ci95_high}, b: {...}, overlap}], "agree": bool,
+//  "verdict": "..."}
+nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& b, const CompareOptions& options = {});
+
+// the comparison as text for the terminal, names_a / names_b the two databases' paths
+std::string compare_report(const nlohmann::json& comparison, const std::string& name_a, const std::string& name_b);
+
+}  // namespace grainflow

@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "grainflow/fit/compare.hpp"
+
+using namespace grainflow;
+
+namespace {
+// the committed reference of the quick grid: 18 records of 1000 grains
+const nlohmann::json& reference() {
+  static const nlohmann::json db = [] {
+    std::ifstream in(std::string(GRAINFLOW_SOURCE_DIR) + "/results/reference/quick.json");
+    return nlohmann::json::parse(in);
+  }();
+  return db;
+}
+// the reference with one observable of one state point moved by `shift` of its standard error
+nlohmann::json moved(const std::string& observable, double I, double K, double shift) {
+  nlohmann::json db = reference();
+  for (auto& r : db["records"])
+    if (r["parameters"]["I"] == I && r["parameters"]["K"] == K) {
+      auto& o = r["result"]["observables"][observable];
+      o["value"] = o["value"].get<double>() + shift * o["stderr"].get<double>();
+    }
+  return db;
+}
+}  // namespace
+
+TEST(Compare, ADatabaseAgreesWithItselfWithEveryZZero) {
+  const nlohmann::json c = compare_databases(reference(), reference());
+  EXPECT_TRUE(c["agree"].get<bool>()) << c["verdict"];
+  EXPECT_EQ(c["points"]["common"].get<std::size_t>(), 18u);
+  for (const auto& o : c["observables"]) EXPECT_EQ(o["max_abs_z"].get<double>(), 0.0);
+  EXPECT_GT(c["laws"].size(), 10u);
+  for (const auto& l : c["laws"]) EXPECT_TRUE(l["overlap"].get<bool>()) << l.dump();
+  EXPECT_EQ(c["verdict"].get<std::string>().rfind("agree within errors: 18 state points", 0), 0u) << c["verdict"];
+  EXPECT_TRUE(c["settings_differ"].empty());
+}
+
+TEST(Compare, AMovedPointIsNamedWithItsZ) {
+  // F at (0.1, 1e-3) moved by 10 of its standard errors: z = 10 / sqrt(2) = 7.07
+  const nlohmann::json c = compare_databases(reference(), moved("F", 0.1, 1e-3, 10.0));
+  EXPECT_FALSE(c["agree"].get<bool>());
+  ASSERT_EQ(c["beyond"].size(), 1u) << c["beyond"].dump();
+  EXPECT_EQ(c["beyond"][0]["observable"], "F");
+  EXPECT_NEAR(c["beyond"][0]["z"].get<double>(), 10.0 / std::sqrt(2.0), 1e-9);
+  EXPECT_NE(c["verdict"].get<std::string>().find("F at I=0.1 K=0.001: z = 7.1"), std::string::npos) << c["verdict"];
+  // within the limit: listed nowhere, and the verdict is agreement
+  const nlohmann::json small = compare_databases(reference(), moved("F", 0.1, 1e-3, 3.0));
+  EXPECT_TRUE(small["beyond"].empty());
+  EXPECT_NEAR(small["observables"]["F"]["max_abs_z"].get<double>(), 3.0 / std::sqrt(2.0), 1e-9);
+}
+
+TEST(Compare, AnObservableMovedEverywhereFailsOnItsRmsAndItsLaws) {
+  nlohmann::json b = reference();
+  for (auto& r : b["records"]) {
+    auto& o = r["result"]["observables"]["dv_over_gd"];
+    if (!o["value"].is_null()) o["value"] = o["value"].get<double>() * 1.3;  // 30% up: many standard errors
+  }
+  const nlohmann::json c = compare_databases(reference(), b);
+  EXPECT_FALSE(c["agree"].get<bool>());
+  EXPECT_GT(c["observables"]["dv_over_gd"]["rms_z"].get<double>(), 2.0);
+  bool c_v_apart = false;
+  for (const auto& l : c["laws"])
+    if (l["law"] == "velocity" && l["parameter"] == "c_v") c_v_apart = !l["overlap"].get<bool>();
+  EXPECT_TRUE(c_v_apart) << "the prefactor of delta v moved 30% and its intervals still overlap";
+  EXPECT_NE(c["verdict"].get<std::string>().find("dv_over_gd: rms z"), std::string::npos) << c["verdict"];
+}
+
+TEST(Compare, PointsInOneOnlyAndDifferentSettingsAreReported) {
+  nlohmann::json b = reference();
+  b["records"].erase(b["records"].begin());
+  for (auto& r : b["records"]) r["parameters"]["nc"] = 50;
+  const nlohmann::json c = compare_databases(reference(), b);
+  EXPECT_EQ(c["points"]["common"].get<std::size_t>(), 17u);
+  EXPECT_EQ(c["points"]["only_a"].size(), 1u);
+  ASSERT_EQ(c["settings_differ"].size(), 1u);
+  EXPECT_EQ(c["settings_differ"][0]["setting"], "nc");
+  const std::string text = compare_report(c, "a.json", "b.json");
+  EXPECT_NE(text.find("settings differ: nc = 20 in A, 50 in B"), std::string::npos) << text;
+  EXPECT_NE(text.find("(1 only in A, 0 only in B)"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nverdict: "), std::string::npos);
+}
+
+TEST(Compare, NothingInCommonIsNoAgreement) {
+  const nlohmann::json empty = {{"schema", "grainflow.db/1"}, {"records", nlohmann::json::object()}};
+  const nlohmann::json c = compare_databases(reference(), empty);
+  EXPECT_FALSE(c["agree"].get<bool>());
+  EXPECT_EQ(c["verdict"], "nothing to compare: no state point is completed in both");
+}
