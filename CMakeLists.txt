@@ -50,9 +50,11 @@ configure_file(include/grainflow/core/version.hpp.in ${CMAKE_BINARY_DIR}/generat
 file(GLOB_RECURSE GRAINFLOW_LIB_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/state/*.cpp src/geometry/*.cpp
      src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp src/sweep/*.cpp src/fit/*.cpp)
 add_library(grainflow_engine STATIC ${GRAINFLOW_LIB_SOURCES})
-target_include_directories(grainflow_engine PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+include(GNUInstallDirs)
+target_include_directories(grainflow_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(grainflow_engine PUBLIC OpenMP::OpenMP_CXX Threads::Threads Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE grainflow_warnings)
+                      PRIVATE $<BUILD_INTERFACE:grainflow_warnings>)
 
 # GCC 12 reports maybe-uninitialized inside its own AVX-512 intrinsics when Eigen's solvers are
 # inlined (a known false positive); it is silenced for the one file that uses Eigen.
@@ -61,7 +63,43 @@ set_source_files_properties(src/fit/least_squares.cpp PROPERTIES COMPILE_OPTIONS
 file(GLOB GRAINFLOW_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(grainflow ${GRAINFLOW_APP_SOURCES})
 target_link_libraries(grainflow PRIVATE grainflow_engine CLI11::CLI11 grainflow_warnings)
+# where `reproduce` finds sweeps/, tools/figures.py and results/reference/: the source tree, or
+# once installed (and the source tree gone) <prefix>/share/grainflow beside the binary
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Installation: the binary, the engine library and its headers, and a CMake package, so that
+# another project can find_package(grainflow) and link grainflow::engine; cpack -G DEB makes a
+# Debian package of the same (tests/install/install_consumer.sh checks it).
+include(CMakePackageConfigHelpers)
+set_target_properties(grainflow_engine PROPERTIES EXPORT_NAME engine)
+install(TARGETS grainflow grainflow_engine EXPORT grainflowTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/grainflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_BINARY_DIR}/generated/grainflow/core/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grainflow/core)
+set(GRAINFLOW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/grainflow)
+install(EXPORT grainflowTargets NAMESPACE grainflow:: DESTINATION ${GRAINFLOW_CMAKE_DIR})
+configure_package_config_file(cmake/grainflowConfig.cmake.in ${CMAKE_BINARY_DIR}/grainflowConfig.cmake
+                              INSTALL_DESTINATION ${GRAINFLOW_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/grainflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/grainflowConfig.cmake ${CMAKE_BINARY_DIR}/grainflowConfigVersion.cmake
+        DESTINATION ${GRAINFLOW_CMAKE_DIR})
+# what `grainflow reproduce` reads besides the binary: the sweeps, the figure script, the references
+install(DIRECTORY sweeps/ DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/sweeps FILES_MATCHING PATTERN "*.json")
+install(PROGRAMS tools/figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/tools)
+install(DIRECTORY results/reference DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/results)
+
+set(CPACK_PACKAGE_NAME grainflow)
+set(CPACK_PACKAGE_VENDOR "grainflow")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "DEM engine for 2D plane shear of frictional disks (Lees-Edwards), with its CMake package")
+set(CPACK_PACKAGE_CONTACT "grainflow developers")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "grainflow developers")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgomp1, libstdc++6, libeigen3-dev, nlohmann-json3-dev, python3-matplotlib")
+set(CPACK_GENERATOR DEB)
+include(CPack)
 
 if(GRAINFLOW_BUILD_TESTS)
   enable_testing()

@@ -31,3 +31,6 @@ add_test(NAME cli.shard_merge COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merg
 add_test(NAME cli.read_refusals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/read_refusals.sh $<TARGET_FILE:grainflow>)
 # `run` and a sweep's jobs predict their cost and wall time, then print progress with an ETA
 add_test(NAME cli.run_progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_progress.sh $<TARGET_FILE:grainflow>)
+# cmake --install into a temporary prefix, then a tiny project finds it with find_package(grainflow)
+add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.sh ${CMAKE_BINARY_DIR}
+                                       ${CMAKE_SOURCE_DIR})

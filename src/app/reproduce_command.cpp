@@ -22,12 +22,22 @@ namespace grainflow::cli {
 
 namespace {
 
+// the source tree this binary was built from, or, installed without it, the package's data
+// beside the binary (<prefix>/bin/grainflow -> <prefix>/share/grainflow)
+std::string default_source_dir() {
+  namespace fs = std::filesystem;
+  if (fs::exists(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps")) return GRAINFLOW_SOURCE_DIR;
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  return ec ? std::string(GRAINFLOW_SOURCE_DIR) : (exe.parent_path().parent_path() / "share/grainflow").string();
+}
+
 struct ReproduceFlags {
   std::string grid = "quick";
   int threads = std::max(1, omp_get_num_procs());
   std::string results = "results";  // the user's own database, fit and figures go here
   std::string reference;            // default: <source>/results/reference/<grid>.json
-  std::string source_dir = GRAINFLOW_SOURCE_DIR;
+  std::string source_dir = default_source_dir();
 };
 
 // whether `path` is, or lies under, `dir` (both need not exist)
