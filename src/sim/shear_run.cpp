@@ -257,7 +257,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     say("compressing " + std::to_string(spec.n) + " disks to P");
     CompressionReport rep;
     try {
-      rep = compress_to_pressure(*sim, 2000.0, health_limits(spec));
+      rep = compress_to_pressure(*sim, 2000.0, health_limits(spec),
+                                 spec.counters ? &spec.counters->preparation_steps : nullptr);
     } catch (const SimulationError& e) {
       stop_blown_up(*sim, spec, std::string("during compression: ") + e.what());
     }
@@ -297,6 +298,11 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   };
   const double gd = spec.inertial_number;  // I = gammadot t_i with t_i = d sqrt(rho/P) = 1
   const SimParams params = sim_params(spec);
+  if (spec.counters) {  // a new run: nothing done yet (runs_done counts on)
+    spec.counters->preparation_steps.store(0, std::memory_order_relaxed);
+    spec.counters->shear_steps.store(0, std::memory_order_relaxed);
+    spec.counters->shear_steps_max.store(0, std::memory_order_relaxed);
+  }
   nlohmann::json prep_json;
   std::unique_ptr<Simulation> sim;
   std::unique_ptr<FlowMeasurement> meas_ptr;
@@ -348,6 +354,10 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   const auto steps_for = [&](double strain) { return static_cast<std::int64_t>(std::ceil(strain / (gd * dt))); };
   say("shearing at I = " + std::to_string(spec.inertial_number) + ", dt = " + std::to_string(dt) + ", " +
       std::to_string(steps_for(max_strain)) + " steps at most");
+  if (spec.counters) {
+    spec.counters->shear_steps.store(k0, std::memory_order_relaxed);
+    spec.counters->shear_steps_max.store(steps_for(max_strain), std::memory_order_relaxed);
+  }
   const auto t_shear = std::chrono::steady_clock::now();
   auto last_checkpoint = t_shear;
   std::string stop_reason = adaptive ? "max_strain reached" : "strain reached";
@@ -373,6 +383,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
         if (h.overlap.fraction > worst.overlap.fraction) worst.overlap = h.overlap;
         worst.kinetic_stress = std::max(worst.kinetic_stress, h.kinetic_stress);
       }
+      if (spec.counters && k % 16 == 0) spec.counters->shear_steps.store(k, std::memory_order_relaxed);
       if (spec.progress && k % 1024 == 0)
         spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
       if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
@@ -418,6 +429,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   }
   const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
   const std::int64_t shear_steps = sim->steps() - steps0;
+  if (spec.counters) spec.counters->runs_done.fetch_add(1, std::memory_order_relaxed);
   if (!spec.checkpoint.empty()) std::filesystem::remove(spec.checkpoint);  // the run is complete
   if (!spec.snapshot.empty()) write_snapshot(*sim, spec.snapshot);
   const std::size_t cut = meas.steady_start();
@@ -462,7 +474,9 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       {"limits", {{"max_overlap", limits.max_overlap}, {"max_kinetic_stress", limits.max_kinetic_stress}}}};
   const auto& strain_series = meas.strain_series();
   out["steady_state"] = {
-      {"start_strain", cut < strain_series.size() ? strain_series[cut] : strain_series.back()},
+      {"start_strain", cut < strain_series.size() ? nlohmann::json(strain_series[cut])
+                       : strain_series.empty()    ? nlohmann::json(nullptr)  // a run shorter than one sample
+                                                  : nlohmann::json(strain_series.back())},
       {"start_sample", cut},
       {"samples", strain_series.size() - cut},
       {"criterion", "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"},

@@ -76,5 +76,10 @@ msg=$("$bin" run --quiet --size-sampling iid --out "$work/x.json" 2>&1 >/dev/nul
 expect "--size-sampling iid" 2 "--size-sampling: must be \"quantiles\" or \"independent\"" $? "$msg"
 [ ! -e "$work/x.json" ] || { say FAIL "refused input wrote a result"; fail=1; }
 
+# a run shorter than one sample (it crashed once on the empty series): a record of n/a values
+"$bin" run --quiet --N 200 --strain 0.01 --threads 1 --out "$work/short.json" 2>/dev/null
+rc=$?
+[ "$rc" -eq 0 ] && [ -s "$work/short.json" ] || { say FAIL "a run shorter than one sample: rc=$rc"; fail=1; }
+
 [ "$fail" -eq 0 ] && echo "cli faults: all handled as documented"
 exit $fail
