@@ -120,6 +120,7 @@ def main():
     pooled = collections.defaultdict(lambda: [0.0, 0])
     drift_runs = drift_alarms = 0
     halves_z = []
+    signed = collections.defaultdict(list)
     per_setting = []
     cov = None
     for name in sorted(os.listdir(a.folder)):
@@ -146,6 +147,9 @@ def main():
                 drift_runs += 1
                 drift_alarms += 0 if d["stationary"] else 1
                 halves_z += [h["z"] for h in d["halves"].values() if h["z"] is not None]
+                for series, h in d["halves"].items():
+                    if h["z"] is not None:  # signed: a start-up remnant would make them one-sided
+                        signed[series].append(math.copysign(h["z"], h["second_half"] - h["first_half"]))
 
     say("## Seed scatter / mean reported standard error, per setting (1 = right; +- one sigma)")
     say()
@@ -193,6 +197,16 @@ def main():
         say(f"{drift_runs} runs, {drift_alarms} flagged non-stationary ({100 * drift_alarms / drift_runs:.1f}%); "
             f"{len(zs)} halves comparisons: median z {zs[len(zs) // 2]:.2f}, largest {zs[-1]:.2f}; "
             f"fraction with z >= 3: {100 * frac(3):.1f}%, >= 4: {100 * frac(4):.1f}%")
+        say()
+        say("Signed drift (second half minus first, in combined errors): a remnant of the start-up transient "
+            "would give a mean away from 0 and an rms above 1.")
+        say()
+        say("| series | runs | mean signed z | +- | rms z |")
+        say("|---|---|---|---|---|")
+        for series, v in signed.items():
+            m = sum(v) / len(v)
+            say(f"| {series} | {len(v)} | {m:+.2f} | {1 / math.sqrt(len(v)):.2f} | "
+                f"{math.sqrt(sum(x * x for x in v) / len(v)):.2f} |")
     if cov:
         say()
         say("## Coverage of the fit's 95% intervals (each seed's sweep fitted alone, against all seeds pooled)")

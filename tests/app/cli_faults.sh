@@ -6,12 +6,7 @@
 # - a run that blows up: exit 3, a one-line diagnostic, its state saved, no result written;
 # - a time step above the stable limit, too few grains, an out-of-range size ratio: exit 2 with
 #   the limit in the message.
-set -u
-bin=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-say() { echo "$1: $2"; }
+. "$(dirname "$0")/common.sh"
 expect() {  # name, wanted exit status, pattern the one-line message must hold, rc, message
   local name=$1 want=$2 pattern=$3 rc=$4 msg=$5
   local lines

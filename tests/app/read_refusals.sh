@@ -4,12 +4,7 @@
 # exit 2, one line naming the path and the reason, and no file left behind (no lock, no
 # output, no destination). Only a sweep's database and db merge's DEST may start from
 # nothing, and they say so on their first line.
-set -u
-bin=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-say() { echo "$1: $2"; }
+. "$(dirname "$0")/common.sh"
 
 mkdir "$work/dir"
 : >"$work/empty.json"

@@ -3,12 +3,7 @@
 # the preparation and of the shear; after its first steps, the wall time predicted at their
 # rate; then plain progress lines with an ETA every --progress-interval (30 s by default). A
 # sweep says the same prediction and first-steps rate for each job.
-set -u
-bin=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-say() { echo "$1: $2"; }
+. "$(dirname "$0")/common.sh"
 
 "$bin" run --N 1000 --I 0.1 --strain 4 --threads 1 --progress-interval 0.5 --out "$work/r.json" 2>"$work/err"
 rc=$?
