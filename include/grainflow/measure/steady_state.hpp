@@ -18,8 +18,9 @@ struct HalfComparison {
 };
 HalfComparison compare_halves(const std::vector<double>& series, std::size_t start);
 
-// The z above which the halves count as drifting: the 72 series of the quick grid's steady
-// runs give z <= 2.9, a sheared elastic frictionless gas z = 9 (docs/robustness.md).
+// The z above which the halves count as drifting: the 704 series of the 176 stationary
+// calibration runs give z <= 3.37 and no alarm (docs/error-bars.md), a sheared elastic
+// frictionless gas z = 9 (docs/robustness.md).
 inline constexpr double kDriftZ = 4.0;
 
 }  // namespace grainflow
