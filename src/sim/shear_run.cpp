@@ -537,7 +537,7 @@ nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress) 
     runs.push_back(run_shear(one, progress));
   }
   // the record of the first replica, with observables averaged over replicas: the scatter
-  // between independent seeds is the error bar, beside the mean of the block errors
+  // between independent seeds is the error bar, beside the runs' own errors combined
   nlohmann::json out = runs.front();
   const double R = static_cast<double>(runs.size());
   for (auto& [key, first] : runs.front()["observables"].items()) {

@@ -108,7 +108,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress = {}
 std::string result_warning(const nlohmann::json& record);
 
 // spec.replicas independent runs (seeds seed, seed+1, ...), averaged: the scatter between
-// seeds is the error bar (block errors can miss slow, cell-sized fluctuations)
+// seeds is the error bar (it also holds what no single run can see: docs/error-bars.md)
 nlohmann::json run_replicas(const ShearRunSpec& spec, const Progress& progress = {});
 
 }  // namespace grainflow
