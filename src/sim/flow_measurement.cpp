@@ -386,11 +386,12 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   }
   out["layers"] = {{"bins", kLayerBins}, {"sigma_xy_over_P", layer_mean}, {"stderr", layer_err}};
   if (n_kept == 0)  // nothing to judge from: say so rather than judge an empty profile
-    out["homogeneity"] = {{"homogeneous", false},
-                          {"reasons", {"no steady chunk of samples to measure the profile from: the run is too short"}}};
+    out["homogeneity"] = {
+        {"homogeneous", false},
+        {"reasons", {"no steady chunk of samples to measure the profile from: the run is too short"}}};
   else
-    out["homogeneity"] = homogeneity_verdict(all.profile.slope(ly_mean) / gd_,
-                                             all.profile.max_deviation(ly_mean) / (gd_ * ly_mean), layer_mean, layer_err);
+    out["homogeneity"] = homogeneity_verdict(
+        all.profile.slope(ly_mean) / gd_, all.profile.max_deviation(ly_mean) / (gd_ * ly_mean), layer_mean, layer_err);
   // every per-sample series behind a reported error, so that an estimator can be checked offline
   out["series"] = {{"strain", strain_},
                    {"sigma_yy_over_P", syy_},
