@@ -12,8 +12,10 @@ case $kind in
     BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
       tools/setup.sh
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-    # the three longest hard cases run the same code as the short ones, 5x slower under ASan
-    ctest --test-dir build-asan -j2 --output-on-failure -E "HardCases\.(Frictionless|ElasticFrictional|SizeRatio)"
+    # the three longest hard cases run the same code as the short ones, 5x slower under ASan;
+    # install.consumer links a plain (uninstrumented) project against the instrumented engine,
+    # which cannot link without the sanitizer runtime: it runs in the ordinary suite
+    ctest --test-dir build-asan -j2 --output-on-failure -E "HardCases\.(Frictionless|ElasticFrictional|SizeRatio)|install\.consumer"
     ;;
   thread)
     for p in clang libomp-dev; do
