@@ -20,6 +20,7 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_bad_inpu
 add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/kill_resume.sh $<TARGET_FILE:grainflow>)
 # SIGINT: checkpoint, consistent database, exit 130 with how to resume; a re-run completes.
 add_test(NAME cli.sigint_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/sigint_resume.sh $<TARGET_FILE:grainflow>)
+add_test(NAME cli.clone_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/clone_resume.sh $<TARGET_FILE:grainflow>)
 # unwritable or corrupt database, a full disk, a blow-up, an unstable time step: clear errors, nothing lost
 add_test(NAME cli.faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_faults.sh $<TARGET_FILE:grainflow>)
 # two processes writing one database at once lose nothing

@@ -36,6 +36,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--pressure-response", s.response_strain,
                  "response time of the height control [strain units], in (0, 1000]")
       ->capture_default_str();
+  cmd.add_option("--pressure-response-max-time", s.response_time_max,
+                 "cap on the height control's response time [t_i], in (0, 1e6]; 0: none (at low I a strain "
+                 "unit is a long time: docs/model.md section 6)")
+      ->capture_default_str();
   cmd.add_option("--prepared-in", s.prepared_in,
                  "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
   cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");

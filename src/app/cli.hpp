@@ -44,6 +44,7 @@ struct SweepFlags {
   bool threads_given = false;
   bool dry_run = false;
   double checkpoint_interval = 300.0;
+  std::string checkpoint_dir;  // default: <db>.checkpoints
   std::string shard;
   bool slurm = false;
   SlurmRequest slurm_request;  // its spec, db, threads, interval and dry run are filled from the above

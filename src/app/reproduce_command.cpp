@@ -61,6 +61,9 @@ int reproduce_command(const ReproduceFlags& f) {
   SweepFlags sf = default_sweep_flags();
   sf.spec = f.source_dir + "/sweeps/" + f.grid + ".json";
   sf.db = base + ".json";
+  // beside the figures, so that the paper grid's unfinished jobs can be committed with its
+  // records and resumed in another clone (results/paper/README.md)
+  sf.checkpoint_dir = base + "/checkpoints";
   sf.threads = f.threads;
   std::fprintf(stderr,
                "grainflow reproduce: the %s grid into %s (your own database; the fit and figures in %s/), "

@@ -164,8 +164,11 @@ Command add_run_command(CLI::App& app) {
   run->add_option("--snapshot", s.snapshot,
                   "write the final state as extended XYZ for OVITO (grains; contacts in FILE.contacts.xyz)");
   run->add_option("--target-error", s.target_error,
-                  "stop once F, dv_over_gd, A and Psi_gd have relative errors below this, in (0, 1]; "
+                  "stop once F, dv_over_gd, A and Psi_gd have reliable relative errors below this, in (0, 1]; "
                   "0: run exactly --strain")
+      ->capture_default_str();
+  run->add_option("--target-error-psi", s.target_error_psi,
+                  "with --target-error: the target for Psi_gd instead, in (0, 1]; 0: --target-error")
       ->capture_default_str();
   run->add_option("--min-strain", s.min_strain, "with --target-error: strain run at least")->capture_default_str();
   run->add_option("--max-strain", s.max_strain, "with --target-error: strain run at most")->capture_default_str();

@@ -53,14 +53,14 @@ int sweep_command(const SweepFlags& f) {
   }
   opt.dry_run = f.dry_run;
   opt.checkpoint_interval_s = f.checkpoint_interval;
+  opt.checkpoint_dir = f.checkpoint_dir;
   opt.progress = [](const std::string& s) { std::fprintf(stderr, "grainflow sweep: %s\n", s.c_str()); };
   const SweepReport rep = run_sweep(sweep, opt);
   if (rep.interrupted > 0) {
-    std::fprintf(
-        stderr,
-        "grainflow sweep: interrupted: %zu jobs completed, %zu stopped (their checkpoints are in %s.checkpoints); "
-        "the database is consistent. Run the same command again to resume.\n",
-        rep.completed, rep.interrupted, opt.db_path.c_str());
+    std::fprintf(stderr,
+                 "grainflow sweep: interrupted: %zu jobs completed, %zu stopped (their checkpoints are in %s); "
+                 "the database is consistent. Run the same command again to resume.\n",
+                 rep.completed, rep.interrupted, checkpoint_dir(opt).c_str());
     return kInterrupted;
   }
   if (!rep.db_error.empty()) {
@@ -94,8 +94,11 @@ Command add_sweep_command(CLI::App& app) {
   sweep->add_flag("--dry-run", f->dry_run, "list the jobs still to run and their predicted cost");
   sweep
       ->add_option("--checkpoint-interval", f->checkpoint_interval,
-                   "wall seconds between checkpoints of each running job (in <db>.checkpoints/)")
+                   "wall seconds between checkpoints of each running job (in --checkpoint-dir)")
       ->capture_default_str();
+  sweep->add_option("--checkpoint-dir", f->checkpoint_dir,
+                    "folder of the running jobs' checkpoints, one file per job named by a hash of its parameters "
+                    "(default: <db>.checkpoints)");
   sweep->add_option("--shard", f->shard,
                     "k/n: run only shard k of n (k in [1, n], n in [1, jobs]; the same partition for every k, "
                     "balanced by predicted cost) into <db>.shard-k-of-n.json beside --db, skipping jobs "

@@ -239,10 +239,20 @@ nlohmann::json pdf_json(const Pdf& p) { return {{"edges", p.edges}, {"density", 
 }  // namespace
 
 double FlowMeasurement::worst_relative_error(std::size_t first) const {
+  return check_targets(first, 0.0, 0.0).worst_relative_error;
+}
+
+TargetCheck FlowMeasurement::check_targets(std::size_t first, double target, double psi_target) const {
   const nlohmann::json r = results(first)["observables"];
-  double worst = 0.0;
-  for (const char* k : {"F", "dv_over_gd", "A", "Psi_gd"}) worst = std::max(worst, relative_error(r[k]));
-  return worst;
+  TargetCheck t{true, 0.0};
+  for (const char* k : {"F", "dv_over_gd", "A", "Psi_gd"}) {
+    const double rel = relative_error(r[k]);
+    t.worst_relative_error = std::max(t.worst_relative_error, rel);
+    // an error that cannot be trusted (too few independent samples) does not end a run
+    const bool ok = rel <= (std::string(k) == "Psi_gd" ? psi_target : target) && r[k].value("reliable", false);
+    t.met = t.met && ok;
+  }
+  return t;
 }
 
 nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const {

@@ -136,7 +136,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
   return rep;
 }
 
-void start_shear(Simulation& sim, double gd, double response_strain, bool from_rest) {
+void start_shear(Simulation& sim, double gd, double response_time, bool from_rest) {
   Particles& p = sim.particles_mut();
   const double y_mid = 0.5 * sim.box().ly();
   for (std::size_t i = 0; i < p.size() && !from_rest; ++i) {
@@ -145,7 +145,7 @@ void start_shear(Simulation& sim, double gd, double response_strain, bool from_r
   }
   sim.set_shear_rate(gd);
   PressureControl pc = sim.params().pressure;
-  pc.response_time = response_strain / gd;  // the response time is a fixed strain
+  pc.response_time = response_time;
   sim.set_pressure_control(pc);
   sim.set_control(CellControl::NormalStressY);
   sim.refresh();

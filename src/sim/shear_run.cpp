@@ -140,11 +140,15 @@ void ShearRunSpec::validate() const {
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
   require_range("max-overlap", max_overlap, 0.0, 1.0, true, "of the smaller diameter");
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
+  if (response_time_max != 0.0)
+    require_range("pressure-response-max-time", response_time_max, 0.0, 1e6, true, "t_i (0: no cap)");
   require_range("samples-per-strain", samples_per_strain, 0.0, 1e4, true);
   require_range("checkpoint-interval", checkpoint_interval_s, 0.0, 1e7, false, "s");
   require_range("wall-limit", wall_limit_s, 0.0, 1e9, false, "s (0: none)");
   if (target_error != 0.0) {
     require_range("target-error", target_error, 0.0, 1.0, true);
+    if (target_error_psi != 0.0)
+      require_range("target-error-psi", target_error_psi, 0.0, 1.0, true, "(0: --target-error)");
     require_range("min-strain", min_strain, 0.0, 1e7, true, "strain units");
     require_range("max-strain", max_strain, min_strain, 1e7, false, "strain units (>= --min-strain)");
   }
@@ -160,6 +164,11 @@ std::size_t smallest_grain_count(const ShearRunSpec& s) {
   // the shorter side is sqrt(area / max(aspect, 1 / aspect))
   const double elongation = std::max(s.aspect, 1.0 / s.aspect);
   return static_cast<std::size_t>(std::floor(4.0 * reach * reach * kDensestFraction * elongation / mean_area)) + 1;
+}
+
+double response_time(const ShearRunSpec& s) {
+  const double tau = s.response_strain / s.inertial_number;  // t_i = 1, so gammadot = I
+  return s.response_time_max > 0.0 ? std::min(tau, s.response_time_max) : tau;
 }
 
 double smallest_pair_collision_time(const ShearRunSpec& s) {
@@ -191,6 +200,9 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.aspect != 1.0) j["aspect"] = s.aspect;
   if (s.start_from_rest) j["start_from_rest"] = true;
   if (s.positions_only_rescale) j["positions_only_rescale"] = true;
+  // the run-length and control options added for the paper grid (issue 16), likewise
+  if (s.response_time_max > 0.0) j["pressure_response_max_time"] = s.response_time_max;
+  if (s.target_error_psi > 0.0) j["target_error_psi"] = s.target_error_psi;
   return j;
 }
 
@@ -286,7 +298,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
   }
   prep_json["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
   if (sim->particles().size() != spec.n) throw InputError("--prepared-in", "holds a different number of grains");
-  start_shear(*sim, spec.inertial_number, spec.response_strain, spec.start_from_rest);
+  start_shear(*sim, spec.inertial_number, response_time(spec), spec.start_from_rest);
   return sim;
 }
 
@@ -349,6 +361,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   const double dt = sim->dt();
   const double P = params.pressure.target;
   const bool adaptive = spec.target_error > 0.0;
+  const double psi_target = spec.target_error_psi > 0.0 ? spec.target_error_psi : spec.target_error;
   const double min_strain = adaptive ? spec.min_strain : spec.strain;
   const double max_strain = adaptive ? spec.max_strain : spec.strain;
   const auto steps_for = [&](double strain) { return static_cast<std::int64_t>(std::ceil(strain / (gd * dt))); };
@@ -387,8 +400,9 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       if (spec.progress && k % 1024 == 0)
         spec.progress->store(static_cast<double>(k) / static_cast<double>(steps_for(max_strain)));
       if (adaptive && k >= steps_for(min_strain) && k % check_every == 0) {
-        reached_error = meas.worst_relative_error(meas.steady_start());
-        if (reached_error < spec.target_error) {
+        const TargetCheck t = meas.check_targets(meas.steady_start(), spec.target_error, psi_target);
+        reached_error = t.worst_relative_error;
+        if (t.met) {
           stop_reason = "target_error reached";
           break;
         }
@@ -451,6 +465,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"polydispersity", spec.polydispersity},
                        {"size_sampling", to_string(spec.size_sampling)},
                        {"pressure_response_strain", spec.response_strain},
+                       {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},
                        {"P", P},
                        {"d", 1.0},
@@ -484,6 +499,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
   out["run_length"] = {
       {"sheared_strain", gd * dt * static_cast<double>(shear_steps)},
       {"target_error", adaptive ? nlohmann::json(spec.target_error) : nlohmann::json(nullptr)},
+      {"target_error_psi", adaptive ? nlohmann::json(psi_target) : nlohmann::json(nullptr)},
       {"min_strain", min_strain},
       {"max_strain", max_strain},
       {"worst_relative_error", std::isfinite(reached_error) ? nlohmann::json(reached_error) : nlohmann::json(nullptr)},

@@ -29,15 +29,6 @@ std::string describe(const SweepJob& j) {
   return buf;
 }
 
-// a checkpoint file per job, named by a hash of its key
-std::string checkpoint_path(const std::string& db_path, const std::string& key) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : key) h = (h ^ c) * 1099511628211ULL;
-  char name[32];
-  std::snprintf(name, sizeof name, "%016llx.cbor", static_cast<unsigned long long>(h));
-  return db_path + ".checkpoints/" + name;
-}
-
 nlohmann::json run_job(const SweepJob& job, int threads, const std::string& checkpoint, double interval,
                        std::atomic<double>* progress, RunCounters* counters, double& wall) {
   ShearRunSpec spec = job.spec;
@@ -70,6 +61,18 @@ nlohmann::json run_job(const SweepJob& job, int threads, const std::string& chec
 
 }  // namespace
 
+std::string checkpoint_path(const std::string& dir, const std::string& key) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ULL;
+  char name[32];
+  std::snprintf(name, sizeof name, "%016llx.cbor", static_cast<unsigned long long>(h));
+  return dir + "/" + name;
+}
+
+std::string checkpoint_dir(const SweepOptions& opt) {
+  return opt.checkpoint_dir.empty() ? opt.db_path + ".checkpoints" : opt.checkpoint_dir;
+}
+
 SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   if (opt.threads < 1 || opt.threads > 1024) throw InputError("--threads", "must be in [1, 1024]");
   auto say = [&](const std::string& s) {
@@ -79,7 +82,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   ResultsDatabase db(opt.db_path);  // refuses an unwritable path or a file that is not a database
   // a sweep may start its database from nothing, and says so first
   if (fresh) say(opt.db_path + " does not exist yet: starting it from nothing");
-  std::filesystem::create_directories(opt.db_path + ".checkpoints");
+  std::filesystem::create_directories(checkpoint_dir(opt));
   // what is done already: in this database, or in the read-only ones (a shard skips what the
   // merged database holds)
   std::vector<nlohmann::json> done = {db.read()["records"]};
@@ -143,7 +146,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
       const SweepJob* job = queue[next++];
       free_threads -= share;
       running.push_back(job);
-      const std::string checkpoint = checkpoint_path(db.path(), job->key);
+      const std::string checkpoint = checkpoint_path(checkpoint_dir(opt), job->key);
       if (std::filesystem::exists(checkpoint)) say("resuming " + describe(*job) + " from its checkpoint");
       const std::size_t index = static_cast<std::size_t>(job - queue_base);
       watches[job] = std::make_unique<RunWatch>(job->spec, counters[index]);

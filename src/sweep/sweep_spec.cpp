@@ -25,7 +25,9 @@ const std::set<std::string> kRunKeys = {"N",
                                         "friction",
                                         "kt_over_kn",
                                         "pressure_response_strain",
+                                        "pressure_response_max_time",
                                         "target_error",
+                                        "target_error_psi",
                                         "min_strain",
                                         "max_strain",
                                         "polydispersity",
@@ -117,7 +119,9 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
     base.size_sampling = size_sampling_from_string(run["size_sampling"].get<std::string>(), "run.size_sampling");
   }
   get("pressure_response_strain", base.response_strain);
+  get("pressure_response_max_time", base.response_time_max);
   get("target_error", base.target_error);
+  get("target_error_psi", base.target_error_psi);
   get("min_strain", base.min_strain);
   get("max_strain", base.max_strain);
   if (!(n >= 2 && n <= 1e7 && n == std::floor(n))) throw InputError("run.N", "must be a whole number in [2, 1e7]");

@@ -90,3 +90,28 @@ TEST(ShearRun, EveryRecordCarriesItsHomogeneityAndAWarningWhenItFails) {
   EXPECT_NE(w.find("not stationary"), std::string::npos) << w;
   EXPECT_NE(w.find("phi (z = 9.0)"), std::string::npos) << w;
 }
+
+// Issue 16: Psi has a target of its own, and a run stops only on errors it can trust.
+TEST(ShearRun, PsiTargetOfItsOwnKeepsTheRunGoingToMaxStrain) {
+  ShearRunSpec s;
+  s.inertial_number = 0.3;
+  s.n = 600;
+  s.threads = 2;
+  s.target_error = 0.05;      // met by F, dv and A within a few strain units (test above)
+  s.target_error_psi = 1e-4;  // never met
+  s.min_strain = 2.0;
+  s.max_strain = 6.0;
+  const nlohmann::json r = run_shear(s);
+  EXPECT_EQ(r["run_length"]["stopped_because"], "max_strain reached");
+  EXPECT_DOUBLE_EQ(r["run_length"]["target_error_psi"].get<double>(), 1e-4);
+  EXPECT_NEAR(r["run_length"]["sheared_strain"].get<double>(), 6.0, 1e-3);
+  EXPECT_EQ(run_parameters(s)["target_error_psi"], 1e-4);
+  ShearRunSpec bad = s;
+  bad.target_error_psi = 2.0;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "a Psi target of 2 was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("--target-error-psi"), std::string::npos) << e.what();
+  }
+}

@@ -92,3 +92,44 @@ TEST(SteadyShear, ProfileSlopeWithinTwoPercentAtI0p5) {
   EXPECT_NEAR(r["velocity_profile"]["slope_over_gd"].get<double>(), 1.0, 0.02);
   EXPECT_LT(r["velocity_profile"]["max_deviation_over_gd_ly"].get<double>(), 0.02);
 }
+
+// Issue 16: the height control's response capped in t_i. At I = 0.01 the default response
+// (1 strain unit) is 100 t_i, over which sigma_yy wanders freely; capped at 10 t_i the control
+// holds it closer to P sample by sample (measured at N = 1000: 0.036 against 0.004,
+// docs/speed-vs-error.md). The record says which tau was used and keys the cap.
+TEST(SteadyShear, ResponseCappedInInertialTimesHoldsSigmaYYCloser) {
+  auto run = [](double cap) {
+    ShearRunSpec s;
+    s.inertial_number = 0.01;
+    s.n = 300;
+    s.strain = 1.5;
+    s.steps_per_collision = 20.0;
+    s.threads = 2;
+    s.seed = 2;
+    s.response_time_max = cap;
+    return run_shear(s);
+  };
+  auto sd_after_half = [](const nlohmann::json& r) {
+    const auto& v = r["series"]["sigma_yy_over_P"];
+    const std::size_t first = v.size() / 3;
+    double m = 0.0, m2 = 0.0;
+    for (std::size_t k = first; k < v.size(); ++k) m += v[k].get<double>();
+    m /= static_cast<double>(v.size() - first);
+    for (std::size_t k = first; k < v.size(); ++k) m2 += (v[k].get<double>() - m) * (v[k].get<double>() - m);
+    return std::sqrt(m2 / static_cast<double>(v.size() - first));
+  };
+  const nlohmann::json free_run = run(0.0), capped = run(10.0);
+  EXPECT_DOUBLE_EQ(free_run["parameters"]["pressure_response_time"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(capped["parameters"]["pressure_response_time"].get<double>(), 10.0);
+  ShearRunSpec key;
+  EXPECT_FALSE(run_parameters(key).contains("pressure_response_max_time"));  // old records keep their keys
+  key.response_time_max = 10.0;
+  EXPECT_EQ(run_parameters(key)["pressure_response_max_time"], 10.0);
+  EXPECT_LT(sd_after_half(capped), 0.4 * sd_after_half(free_run))
+      << sd_after_half(capped) << " against " << sd_after_half(free_run);
+  // at I = 0.2 the cap does not act: 1 / I = 5 t_i is already shorter
+  ShearRunSpec fast;
+  fast.inertial_number = 0.2;
+  fast.response_time_max = 10.0;
+  EXPECT_DOUBLE_EQ(response_time(fast), 5.0);
+}

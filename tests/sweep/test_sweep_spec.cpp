@@ -53,6 +53,9 @@ TEST(SweepSpec, RefusesUnknownKeysOutOfRangeValuesAndDuplicates) {
       error_of(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.1, 0.1], "K": [1e-3]}})")).find("duplicate"),
       std::string::npos);
   EXPECT_NE(error_of(nlohmann::json::parse(R"({"name": "t"})")).find("no state point"), std::string::npos);
+  const std::string cap = error_of(nlohmann::json::parse(
+      R"({"name": "t", "grid": {"I": [0.01], "K": [1e-3]}, "run": {"pressure_response_max_time": -1}})"));
+  EXPECT_NE(cap.find("--pressure-response-max-time"), std::string::npos) << cap;
   EXPECT_NE(error_of(nlohmann::json::parse(R"({"grid": {"I": [0.1], "K": [1e-3]}})")).find("name"), std::string::npos);
 }
 

@@ -58,6 +58,12 @@ nlohmann::json homogeneity_verdict(double slope_over_gd, double max_deviation_ov
 // f_y [P d] of every force-bearing contact (counted once: the pair's action; its reaction is -f_y)
 std::vector<double> contact_forces_y(const Simulation& sim);
 
+// Whether a run's errors meet its targets (shear_run's --target-error).
+struct TargetCheck {
+  bool met;                     // F, dv_over_gd and A within target, Psi_gd within psi_target, all reliable
+  double worst_relative_error;  // the largest of the four relative errors
+};
+
 class FlowMeasurement {
  public:
   FlowMeasurement(const Simulation& sim, MeasurementPlan plan);
@@ -76,6 +82,7 @@ class FlowMeasurement {
   nlohmann::json results(std::size_t first) const;
   // relative standard errors of F, dv_over_gd, A and Psi_gd from samples [first, end)
   double worst_relative_error(std::size_t first) const;
+  TargetCheck check_targets(std::size_t first, double target, double psi_target) const;
   double wall_seconds() const { return wall_; }
 
   // exact state for checkpoints; restore onto an object made for the same plan and grains

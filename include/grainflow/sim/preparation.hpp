@@ -59,7 +59,8 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
 // rotation -gd/2 are added to the grains (unless from_rest: then the grains start at rest and
-// only the Lees-Edwards images move), the height control takes over.
-void start_shear(Simulation& sim, double gd, double response_strain, bool from_rest = false);
+// only the Lees-Edwards images move), the height control takes over with response time
+// response_time [t_i].
+void start_shear(Simulation& sim, double gd, double response_time, bool from_rest = false);
 
 }  // namespace grainflow

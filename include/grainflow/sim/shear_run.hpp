@@ -39,9 +39,11 @@ struct ShearRunSpec {
   double kt_over_kn = 0.5;
   double polydispersity = 0.2;                           // diameters uniform in d (1 - w, 1 + w): the paper's d +- 20%
   SizeSampling size_sampling = SizeSampling::Quantiles;  // how the N diameters sample that law
-  double response_strain = 1.0;                          // pressure-control response time, in strain units
+  double response_strain = 1.0;                          // pressure-control response time, in strain units ...
+  double response_time_max = 0.0;                        // ... capped at this many t_i (0: no cap); see response_time()
   double samples_per_strain = 20.0;                      // the paper: 300 samples over 15 strain units
-  double target_error = 0.0;                             // > 0: stop once F, dv, A and Psi have this relative error
+  double target_error = 0.0;                             // > 0: stop once F, dv and A have this relative error ...
+  double target_error_psi = 0.0;                         // ... and Psi_gd this one (0: target_error)
   double min_strain = 5.0;                               // bounds of a run with a target error [strain units]
   double max_strain = 100.0;
   int replicas = 1;  // independent seeds seed, seed+1, ...; averaged
@@ -94,6 +96,10 @@ std::size_t smallest_grain_count(const ShearRunSpec& s);
 // Duration of a binary collision of the two smallest grains the run can hold (d = 1 - w), the
 // time the step is a fraction of: dt = t_c / n_c [t_i].
 double smallest_pair_collision_time(const ShearRunSpec& s);
+
+// The height control's response time tau [t_i] during the shear: response_strain / gammadot,
+// capped at response_time_max t_i when that is set (docs/model.md section 6).
+double response_time(const ShearRunSpec& s);
 
 // The packing at P (made, or loaded from spec.prepared_in), sheared from the affine profile,
 // ready to step; `preparation` receives how it was made.

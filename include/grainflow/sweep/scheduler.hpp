@@ -17,7 +17,8 @@ struct SweepOptions {
   std::string db_path;                     // results/<name>.json by default
   std::vector<std::string> done_db_paths;  // jobs completed in these are skipped too (read only)
   bool dry_run = false;                    // list the jobs and their predicted cost, run nothing
-  double checkpoint_interval_s = 300.0;    // each job checkpoints into <db>.checkpoints/
+  double checkpoint_interval_s = 300.0;    // each job checkpoints into checkpoint_dir
+  std::string checkpoint_dir;              // default (empty): <db>.checkpoints
   std::function<void(const std::string&)> progress;
 };
 
@@ -33,5 +34,11 @@ struct SweepReport {
 };
 
 SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& options);
+
+// Where a job's checkpoint lives: <dir>/<FNV-1a hash of its key>.cbor, the same name on every
+// machine, so a checkpoint committed in one clone is resumed in another.
+std::string checkpoint_path(const std::string& dir, const std::string& key);
+// The folder of a sweep's checkpoints: options.checkpoint_dir, else <db>.checkpoints.
+std::string checkpoint_dir(const SweepOptions& options);
 
 }  // namespace grainflow
