@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "grainflow/fit/least_squares.hpp"
+#include "grainflow/fit/local_exponents.hpp"
 
 namespace grainflow {
 
@@ -319,8 +321,28 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
          return have(p, "dv_over_gd") ? val(p, "dv_over_gd") * p.I : NAN;
        })}};
 
+  // the local exponents between neighbouring state points, where the global fits' chi^2 says
+  // the laws curve: {quantity: {along_I, along_K}} with the paper's exponents beside them
+  nlohmann::json local;
+  const struct {
+    const char* quantity;
+    const char* observable;
+    double shift;  // F - 1: the paper's law is for the excess over the quasi-static F = 1
+    nlohmann::json paper_I, paper_K;
+  } quantities[] = {{"dv_over_gd", "dv_over_gd", 0.0, -0.5, 0.0},
+                    {"Psi_gd", "Psi_gd", 0.0, 0.5, 0.0},
+                    {"da_over_dgd2", "da_over_dgd2", 0.0, -1.25, -0.25},
+                    {"F_minus_1", "F", 1.0, 0.75, -0.25}};
+  for (const auto& q : quantities) {
+    std::vector<MeasuredPoint> m;
+    for (const Point& p : pts)
+      if (have(p, q.observable)) m.push_back({p.I, p.K, val(p, q.observable) - q.shift, err(p, q.observable)});
+    local[q.quantity] = local_exponents(m, q.paper_I, q.paper_K);
+  }
+
   nlohmann::json out;
   out["schema"] = "grainflow.fit/1";
+  out["local_exponents"] = local;
   out["records_used"] = pts.size();
   out["records_left_out"] = skipped;
   out["laws"] = laws;
@@ -375,6 +397,24 @@ std::string fit_table(const nlohmann::json& fit) {
       first = false;
     }
     (void)key;
+  }
+  // the local exponents along I, one line per quantity and K
+  if (fit.contains("local_exponents")) {
+    s += "\nlocal exponents d ln y / d ln I between neighbouring I (95% interval; the paper's exponent):\n";
+    for (const auto& [quantity, l] : fit["local_exponents"].items()) {
+      std::map<double, std::string> by_K;
+      for (const auto& e : l["along_I"]) {
+        std::snprintf(buf, sizeof buf, "  %g-%g: %+.3f [%+.3f, %+.3f]", e["from"].get<double>(), e["to"].get<double>(),
+                      e["exponent"].get<double>(), e["ci95_low"].get<double>(), e["ci95_high"].get<double>());
+        by_K[e["K"].get<double>()] += buf;
+      }
+      for (const auto& [K, line] : by_K) {
+        const auto& first = l["along_I"][0]["paper"];
+        std::snprintf(buf, sizeof buf, "%-13s K = %-7g (paper %s):", quantity.c_str(), K,
+                      first.is_null() ? "-" : first.dump().c_str());
+        s += buf + line + "\n";
+      }
+    }
   }
   const auto& out = fit.value("records_left_out", nlohmann::json::array());
   if (!out.empty()) {

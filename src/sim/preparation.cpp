@@ -98,6 +98,20 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
   return gas;
 }
 
+namespace {
+// The rotational energy of the grains on which no force and no torque acts (rattlers): a
+// rattler that spins in its cage without touching keeps its spin for ever, and one did hold 97%
+// of the kinetic energy of a packing at rest at P (N = 1000, K = 1e-3, n_c = 50, seed 1), which
+// then never met the at-rest test and compressed for the full 2000 t_i (docs/model.md section 11).
+double free_spin_energy(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.torque[i] == 0.0) e += 0.5 * p.omega[i] * p.omega[i] / p.inv_inertia[i];
+  return e;
+}
+}  // namespace
+
 CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits,
                                        std::atomic<std::int64_t>* steps_done) {
   sim.set_shear_rate(0.0);
@@ -123,9 +137,10 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
     rep.sigma_xx_over_P = sxx / static_cast<double>(window_steps) / target;
     rep.sigma_yy_over_P = syy / static_cast<double>(window_steps) / target;
     rep.kinetic_energy_per_grain = sim.kinetic_energy() / static_cast<double>(sim.particles().size());
+    rep.free_spin_energy_per_grain = free_spin_energy(sim) / static_cast<double>(sim.particles().size());
     if (const HealthCheck h = check_health(sim, limits); !h.problem.empty()) throw SimulationError(h.problem);
     if (std::abs(rep.sigma_xx_over_P - 1.0) < 0.01 && std::abs(rep.sigma_yy_over_P - 1.0) < 0.01 &&
-        rep.kinetic_energy_per_grain < 1e-5) {
+        rep.kinetic_energy_per_grain - rep.free_spin_energy_per_grain < 1e-5) {
       rep.converged = true;
       break;
     }

@@ -289,6 +289,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                  {"sigma_xx_over_P", rep.sigma_xx_over_P},
                  {"sigma_yy_over_P", rep.sigma_yy_over_P},
                  {"kinetic_energy_per_grain", rep.kinetic_energy_per_grain},
+                 {"free_spin_energy_per_grain", rep.free_spin_energy_per_grain},
                  {"converged", rep.converged},
                  {"restitution", prep_params.contact.restitution}};
     if (!spec.prepared_out.empty()) {

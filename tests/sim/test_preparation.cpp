@@ -142,3 +142,30 @@ TEST(Preparation, DiagnosticOptionsEnterTheRecordKeyOnlyWhenSet) {
   EXPECT_EQ(set["start_from_rest"], true);
   EXPECT_EQ(set["positions_only_rescale"], true);
 }
+
+// Issue 19: a rattler that spins without touching anything keeps its spin for ever; the
+// compression's at-rest test leaves that spin out, or it never ends (seed 1 at N = 1000,
+// K = 1e-3, n_c = 50 compressed for the full 2000 t_i with one such grain holding 97% of the
+// kinetic energy).
+TEST(Preparation, ASpinningRattlerDoesNotKeepTheCompressionGoing) {
+  PackingSpec spec;
+  spec.n = 400;
+  spec.seed = 3;
+  RandomGas gas = random_gas(spec, 1.0);
+  SimParams params;
+  Simulation sim(params, std::move(gas.grains), gas.box);
+  ASSERT_TRUE(compress_to_pressure(sim, 500.0).converged);
+  const Particles& p = sim.particles();
+  std::size_t rattler = p.size();
+  for (std::size_t i = 0; i < p.size() && rattler == p.size(); ++i)
+    if (p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.torque[i] == 0.0) rattler = i;
+  ASSERT_LT(rattler, p.size()) << "this packing has no rattler: pick another seed";
+  // a spin whose energy alone is 20 times the at-rest threshold of 1e-5 P d^2 a grain
+  const double spin = std::sqrt(2.0 * 20.0 * 1e-5 * static_cast<double>(p.size()) * p.inv_inertia[rattler]);
+  sim.particles_mut().omega[rattler] = spin;
+  const CompressionReport rep = compress_to_pressure(sim, 20.0);
+  EXPECT_TRUE(rep.converged) << "kinetic energy " << rep.kinetic_energy_per_grain;
+  EXPECT_LE(rep.time, 4.1);                              // the first two windows of 2 t_i
+  EXPECT_GT(rep.kinetic_energy_per_grain, 10.0 * 1e-5);  // the spin is still there, and counted out
+  EXPECT_NEAR(rep.free_spin_energy_per_grain, 20.0 * 1e-5, 1e-6);
+}

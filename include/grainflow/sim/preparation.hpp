@@ -45,13 +45,15 @@ struct CompressionReport {
   std::int64_t steps = 0;
   double solid_fraction = 0.0;
   double sigma_xx_over_P = 0.0, sigma_yy_over_P = 0.0;  // averaged over the last check window
-  double kinetic_energy_per_grain = 0.0;                // [P d^2]
+  double kinetic_energy_per_grain = 0.0;                // [P d^2], translation and rotation of every grain
+  double free_spin_energy_per_grain = 0.0;              // [P d^2], of that: the spin of grains touching nothing
   bool converged = false;
 };
 
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
 // window of 2 t_i, are within 1% of P and the grains are nearly at rest (kinetic energy per
-// grain < 1e-5 P d^2), or max_time passes. The state's health is checked every window: a
+// grain < 1e-5 P d^2, leaving out the spin of grains that touch nothing: no contact can ever
+// take it away, and it carries no stress), or max_time passes. The state's health is checked every window: a
 // blow-up throws SimulationError with the diagnostic. If `steps_done` is given, the steps made
 // so far are stored in it after every step (for a watcher on another thread).
 CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {},
