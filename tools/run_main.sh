@@ -6,7 +6,9 @@
 # draws the figures (results/quick/figures/), and compares your records with the committed
 # reference results/reference/quick.json (results/quick/compare.txt). Everything it writes is
 # ignored by git. Interrupted, it resumes: completed points of your database are skipped.
-# The paper's own fidelity: add --grid paper (about 10 hours on 2 cores).
+# The paper's own fidelity: add --grid paper (9 to 10 hours on 2 cores). That grid's database and
+# folder are committed as it grows, so the same command continues it in any clone
+# (results/paper/README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_TARGET=grainflow tools/setup.sh

@@ -116,7 +116,10 @@ int reproduce_command(const ReproduceFlags& f) {
 Command add_reproduce_command(CLI::App& app) {
   auto f = std::make_shared<ReproduceFlags>();
   CLI::App* repro = app.add_subcommand("reproduce", "the paper's reproduction: sweep, fit, snapshot and figures");
-  repro->add_option("--grid", f->grid, "quick (about 4 min on 2 cores), paper (about 10 h), or smoke (under a minute)")
+  repro
+      ->add_option("--grid", f->grid,
+                   "quick (about 4 min on 2 cores), paper (9 to 10 h, continued from the committed results/paper), or "
+                   "smoke (under a minute)")
       ->capture_default_str();
   repro->add_option("--threads", f->threads, "thread budget, in [1, 1024]")->capture_default_str();
   repro->add_option("--results", f->results, "your folder for the database, fit, figures and comparison")
