@@ -12,10 +12,14 @@ case $kind in
     BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
       tools/setup.sh
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-    # the three longest hard cases run the same code as the short ones, 5x slower under ASan;
-    # install.consumer links a plain (uninstrumented) project against the instrumented engine,
-    # which cannot link without the sanitizer runtime: it runs in the ordinary suite
-    ctest --test-dir build-asan -j2 --output-on-failure -E "HardCases\.(Frictionless|ElasticFrictional|SizeRatio)|install\.consumer"
+    # left out (they run in the ordinary suite): the long sheared runs (hard cases, steady shear,
+    # thread determinism, run lengths), which run the same kernels as the short runs kept here,
+    # 5x slower under ASan; the CLI tests that stop and resume whole processes (signals and
+    # clones, not memory); install.consumer, which links a plain (uninstrumented) project
+    # against the instrumented engine and cannot link without the sanitizer runtime. This keeps
+    # CI near 15 minutes.
+    ctest --test-dir build-asan -j2 --output-on-failure \
+      -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume)|install\.consumer"
     ;;
   thread)
     for p in clang libomp-dev; do
