@@ -26,6 +26,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--polydispersity", s.polydispersity,
                  "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
       ->capture_default_str();
+  cmd.add_option("--grain-body", f.grain_body,
+                 "disk (the model: m = rho pi d^2/4, I = m d^2/8) or sphere (a variant: m = rho pi d^3/6, "
+                 "I = m d^2/10), the mass and moment of inertia of a grain of diameter d")
+      ->capture_default_str();
   cmd.add_option("--size-sampling", f.size_sampling,
                  "how the N diameters sample the uniform law: quantiles (the same sizes for every seed) or "
                  "independent (i.i.d. draws)")
@@ -51,6 +55,7 @@ void finish_spec(RunFlags& f) {
     throw InputError("--N", "must be in [2, 1e7] grains (got " + std::to_string(f.n) + ")");
   f.spec.n = static_cast<std::size_t>(f.n);
   f.spec.size_sampling = size_sampling_from_string(f.size_sampling, "--size-sampling");
+  f.spec.grain_body = grain_body_from_string(f.grain_body, "--grain-body");
   f.spec.validate();
 }
 

@@ -29,6 +29,7 @@ struct RunFlags {
   long long n = 10000;
   std::string out = "run.json";
   std::string size_sampling = "quantiles";
+  std::string grain_body = "disk";
   bool quiet = false;
 };
 void add_state_point_flags(CLI::App& cmd, RunFlags& f);

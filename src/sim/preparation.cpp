@@ -11,6 +11,14 @@
 
 namespace grainflow {
 
+const char* to_string(GrainBody b) { return b == GrainBody::Disk ? "disk" : "sphere"; }
+
+GrainBody grain_body_from_string(const std::string& name, const std::string& field) {
+  if (name == "disk") return GrainBody::Disk;
+  if (name == "sphere") return GrainBody::Sphere;
+  throw InputError(field, "must be disk or sphere (got \"" + name + "\")");
+}
+
 const char* to_string(SizeSampling s) { return s == SizeSampling::Quantiles ? "quantiles" : "independent"; }
 
 SizeSampling size_sampling_from_string(const std::string& name, const std::string& field) {
@@ -52,7 +60,7 @@ RandomGas random_gas(const PackingSpec& spec, double density) {
   const std::vector<double> d = diameters(spec, rng);
   for (std::size_t i = 0; i < spec.n; ++i) {
     const double r = 0.5 * d[i];
-    p.set_disk(i, r, density);
+    p.set_grain(i, r, density, spec.body);
     area += std::numbers::pi * r * r;
   }
   if (!(spec.aspect >= 0.01 && spec.aspect <= 100.0)) throw InputError("aspect", "must be in [0.01, 100]");

@@ -50,7 +50,8 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  if (all.contains("aspect")) key["aspect"] = all.at("aspect");
+  for (const char* k : {"aspect", "grain_body"})
+    if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
 
@@ -174,7 +175,7 @@ double response_time(const ShearRunSpec& s) {
 double smallest_pair_collision_time(const ShearRunSpec& s) {
   const SimParams p = sim_params(s);
   const double d_min = 1.0 - s.polydispersity;
-  const double m = p.density * std::numbers::pi * d_min * d_min / 4.0;
+  const double m = grain_mass(s.grain_body, 0.5 * d_min, p.density);
   return make_contact_law(p.contact).contact_duration(0.5 * m);  // two equal disks: m_eff = m / 2
 }
 
@@ -203,6 +204,8 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   // the run-length and control options added for the paper grid (issue 16), likewise
   if (s.response_time_max > 0.0) j["pressure_response_max_time"] = s.response_time_max;
   if (s.target_error_psi > 0.0) j["target_error_psi"] = s.target_error_psi;
+  // the model variants of issue 21, likewise only when not the standard model's
+  if (s.grain_body != GrainBody::Disk) j["grain_body"] = to_string(s.grain_body);
   return j;
 }
 
@@ -258,6 +261,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.d_min = 1.0 - spec.polydispersity;
     ps.d_max = 1.0 + spec.polydispersity;
     ps.sizes = spec.size_sampling;
+    ps.body = spec.grain_body;
     ps.aspect = spec.aspect;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
@@ -465,6 +469,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"kt_over_kn", spec.kt_over_kn},
                        {"polydispersity", spec.polydispersity},
                        {"size_sampling", to_string(spec.size_sampling)},
+                       {"grain_body", to_string(spec.grain_body)},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},

@@ -38,6 +38,10 @@ nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_w
   std::vector<double> mass(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) mass[i] = p.mass(i);
   j["grains"]["mass"] = mass;
+  // the moment of inertia too: disks and spheres differ (GrainBody); files without it hold disks
+  std::vector<double> inertia(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) inertia[i] = 1.0 / p.inv_inertia[i];
+  j["grains"]["inertia"] = inertia;
   j["grains"]["id"] = p.id;
   // springs of the pairs in contact, keyed by the grains' ids (storage slots may change)
   std::vector<std::uint32_t> pi, pj;
@@ -72,10 +76,15 @@ SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
     for (auto* c : {&s.grains.y, &s.grains.vx, &s.grains.vy, &s.grains.omega})
       if (c->size() != n) throw InputError("state", source + ": grain columns differ in length");
     if (radius.size() != n || mass.size() != n) throw InputError("state", source + ": grain columns differ in length");
+    std::vector<double> inertia;
+    if (g.contains("inertia")) {
+      inertia = g.at("inertia").get<std::vector<double>>();
+      if (inertia.size() != n) throw InputError("state", source + ": grain columns differ in length");
+    }
     for (std::size_t i = 0; i < n; ++i) {
       s.grains.radius[i] = radius[i];
       s.grains.inv_mass[i] = 1.0 / mass[i];
-      s.grains.inv_inertia[i] = 2.0 / (mass[i] * radius[i] * radius[i]);
+      s.grains.inv_inertia[i] = inertia.empty() ? 2.0 / (mass[i] * radius[i] * radius[i]) : 1.0 / inertia[i];
     }
     const auto& b = j.at("box");
     s.box = LeesEdwardsBox(b.at("lx").get<double>(), b.at("ly").get<double>(), b.at("shear_rate").get<double>());

@@ -23,11 +23,11 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   id.swap(ids);
 }
 
-void Particles::set_disk(std::size_t i, double r, double rho) {
-  const double m = rho * std::numbers::pi * r * r;  // areal mass of a disk
+void Particles::set_grain(std::size_t i, double r, double rho, GrainBody body) {
+  const double m = grain_mass(body, r, rho);
   radius[i] = r;
   inv_mass[i] = 1.0 / m;
-  inv_inertia[i] = 2.0 / (m * r * r);  // uniform disk: I = m r^2 / 2
+  inv_inertia[i] = 1.0 / (inertia_over_m_r2(body) * m * r * r);
 }
 
 }  // namespace grainflow

@@ -32,6 +32,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "max_strain",
                                         "polydispersity",
                                         "size_sampling",
+                                        "grain_body",
                                         "max_overlap",
                                         "comment"};
 
@@ -117,6 +118,11 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
     if (!run["size_sampling"].is_string())
       throw InputError("run.size_sampling", "must be \"quantiles\" or \"independent\" in " + source);
     base.size_sampling = size_sampling_from_string(run["size_sampling"].get<std::string>(), "run.size_sampling");
+  }
+  if (run.contains("grain_body")) {
+    if (!run["grain_body"].is_string())
+      throw InputError("run.grain_body", "must be \"disk\" or \"sphere\" in " + source);
+    base.grain_body = grain_body_from_string(run["grain_body"].get<std::string>(), "run.grain_body");
   }
   get("pressure_response_strain", base.response_strain);
   get("pressure_response_max_time", base.response_time_max);

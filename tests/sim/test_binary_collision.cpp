@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "grainflow/sim/simulation.hpp"
 
@@ -14,11 +15,11 @@ struct Outcome {
   bool ever_attractive;
 };
 
-Outcome collide(double r1, double r2, double e, double nc) {
+Outcome collide(double r1, double r2, double e, double nc, GrainBody body = GrainBody::Disk) {
   Particles p;
   p.resize(2);
-  p.set_disk(0, r1, 1.0);
-  p.set_disk(1, r2, 1.0);
+  p.set_grain(0, r1, 1.0, body);
+  p.set_grain(1, r2, 1.0, body);
   p.x = {8.0, 8.0 + r1 + r2 + 1e-3};
   p.y = {10.0, 10.0};
   p.vx = {0.5, -0.3};  // closing speed 0.8 along n = +x
@@ -132,4 +133,24 @@ TEST(BinaryCollision, APartedPairHasNoForceAndNoSpringLeft) {
     return;
   }
   FAIL() << "the grains never parted";
+}
+
+// Issue 21's variant: grains with the mass and moment of a sphere still rebound with the
+// prescribed restitution (the damping follows each pair's reduced mass) and last the duration
+// of their own reduced mass.
+TEST(BinaryCollision, SpheresMassesGiveTheirRestitutionAndDuration) {
+  Particles p;
+  p.resize(1);
+  p.set_grain(0, 0.5, 1.0, GrainBody::Sphere);
+  EXPECT_NEAR(p.mass(0), std::numbers::pi / 6.0, 1e-15);  // m = rho pi d^3 / 6 at d = 1
+  EXPECT_NEAR(1.0 / p.inv_inertia[0], 0.4 * p.mass(0) * 0.25, 1e-15);  // I = (2/5) m r^2
+  for (auto [r1, r2] : {std::pair{0.5, 0.5}, {0.6, 0.2}}) {
+    // n_c = 1000: at 100 the phase of the first contact within a step moves e by up to 0.4%
+    const Outcome sphere = collide(r1, r2, 0.5, 1000.0, GrainBody::Sphere);
+    const Outcome disk = collide(r1, r2, 0.5, 1000.0);
+    EXPECT_NEAR(sphere.restitution, 0.5, 1e-3) << r1 << ", " << r2;
+    EXPECT_NEAR(sphere.duration, sphere.expected_duration, 0.02 * sphere.expected_duration);
+    // the collision time goes as the square root of the reduced mass: spheres are lighter here
+    EXPECT_LT(sphere.duration, disk.duration);
+  }
 }

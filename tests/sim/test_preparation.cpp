@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/sim/preparation.hpp"
 #include "grainflow/sim/shear_run.hpp"
+#include "grainflow/sim/state_io.hpp"
 
 using namespace grainflow;
 
@@ -168,4 +170,38 @@ TEST(Preparation, ASpinningRattlerDoesNotKeepTheCompressionGoing) {
   EXPECT_LE(rep.time, 4.1);                              // the first two windows of 2 t_i
   EXPECT_GT(rep.kinetic_energy_per_grain, 10.0 * 1e-5);  // the spin is still there, and counted out
   EXPECT_NEAR(rep.free_spin_energy_per_grain, 20.0 * 1e-5, 1e-6);
+}
+
+// Issue 21's grain-body variant: the packing's grains carry a sphere's mass and moment, a saved
+// state keeps them, the time step follows the lighter smallest grain, and the record keys it.
+TEST(Preparation, SphereGrainsKeepTheirMassAndMomentThroughASavedState) {
+  PackingSpec spec;
+  spec.n = 50;
+  spec.body = GrainBody::Sphere;
+  RandomGas gas = random_gas(spec, 1.0);
+  const Particles& p = gas.grains;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    EXPECT_NEAR(p.mass(i), 4.0 / 3.0 * std::numbers::pi * r * r * r, 1e-14);
+    EXPECT_NEAR(p.inv_inertia[i] * 0.4 * p.mass(i) * r * r, 1.0, 1e-14);
+  }
+  SimParams params;
+  Simulation sim(params, gas.grains, gas.box);
+  const SavedState back = state_from_json(state_to_json(sim, {}), "test");
+  EXPECT_EQ(back.grains.inv_inertia, sim.particles().inv_inertia);
+  EXPECT_EQ(back.grains.inv_mass, sim.particles().inv_mass);
+
+  ShearRunSpec disk, sphere;
+  sphere.grain_body = GrainBody::Sphere;
+  // t_c ~ sqrt(m) for the smallest pair (d = 0.8): sqrt((pi 0.8^3 / 6) / (pi 0.8^2 / 4)) = sqrt(0.5333)
+  EXPECT_NEAR(smallest_pair_collision_time(sphere) / smallest_pair_collision_time(disk), std::sqrt(0.8 * 2.0 / 3.0),
+              1e-12);
+  EXPECT_FALSE(run_parameters(disk).contains("grain_body"));  // the standard model's keys are unchanged
+  EXPECT_EQ(run_parameters(sphere)["grain_body"], "sphere");
+  try {
+    grain_body_from_string("cube", "--grain-body");
+    ADD_FAILURE() << "a cube was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("disk or sphere"), std::string::npos) << e.what();
+  }
 }

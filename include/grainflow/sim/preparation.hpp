@@ -17,6 +17,8 @@ namespace grainflow {
 // - Independent: N independent uniform draws (the sample mean diameter scatters by
 //   (d_max - d_min)/sqrt(12 N) between seeds).
 enum class SizeSampling { Quantiles, Independent };
+const char* to_string(GrainBody b);
+GrainBody grain_body_from_string(const std::string& name, const std::string& field);
 const char* to_string(SizeSampling s);
 // "quantiles" or "independent"; anything else throws InputError naming `field`
 SizeSampling size_sampling_from_string(const std::string& name, const std::string& field);
@@ -25,6 +27,7 @@ struct PackingSpec {
   std::size_t n = 10000;
   double d_min = 0.8, d_max = 1.2;  // diameters uniform in [d_min, d_max] [d]
   SizeSampling sizes = SizeSampling::Quantiles;
+  GrainBody body = GrainBody::Disk;
   double initial_fraction = 0.4;  // solid fraction of the random gas before compression
   std::uint64_t seed = 1;
   double aspect = 1.0;  // Lx / Ly of the cell (the compression keeps it, to a few per cent)
