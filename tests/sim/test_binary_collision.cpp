@@ -142,7 +142,7 @@ TEST(BinaryCollision, SpheresMassesGiveTheirRestitutionAndDuration) {
   Particles p;
   p.resize(1);
   p.set_grain(0, 0.5, 1.0, GrainBody::Sphere);
-  EXPECT_NEAR(p.mass(0), std::numbers::pi / 6.0, 1e-15);  // m = rho pi d^3 / 6 at d = 1
+  EXPECT_NEAR(p.mass(0), std::numbers::pi / 6.0, 1e-15);               // m = rho pi d^3 / 6 at d = 1
   EXPECT_NEAR(1.0 / p.inv_inertia[0], 0.4 * p.mass(0) * 0.25, 1e-15);  // I = (2/5) m r^2
   for (auto [r1, r2] : {std::pair{0.5, 0.5}, {0.6, 0.2}}) {
     // n_c = 1000: at 100 the phase of the first contact within a step moves e by up to 0.4%
