@@ -65,9 +65,11 @@ nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s);
 double predicted_preparation_steps(const ShearRunSpec& s) {
   if (!s.prepared_in.empty()) return 0.0;  // a saved packing is loaded, not made
   const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
-  // the compression's time grows with N (docs/performance.md): 22.0 t_i at N = 10^3, 34.0 at
-  // 10^4, more than 45.5 at 10^5 (K = 1e-3, n_c = 50; it ends when the grains are at rest at P)
-  const double t_compress = std::max(15.0, 22.0 + 12.0 * std::log10(static_cast<double>(s.n) / 1000.0));
+  // the compression's time grows with N (docs/performance.md, measured at K = 1e-3, n_c = 50):
+  // 18 t_i at N = 10^3, 32 at 10^4, 92 at 10^5; linear in log10 N between those, the last
+  // slope beyond (it ends when the grains are at rest at P)
+  const double x = std::log10(static_cast<double>(s.n) / 1000.0);
+  const double t_compress = std::max(15.0, x <= 1.0 ? 18.0 + 14.0 * x : 32.0 + 60.0 * (x - 1.0));
   return t_compress / dt;
 }
 
