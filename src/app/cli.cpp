@@ -30,6 +30,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "disk (the model: m = rho pi d^2/4, I = m d^2/8) or sphere (a variant: m = rho pi d^3/6, "
                  "I = m d^2/10), the mass and moment of inertia of a grain of diameter d")
       ->capture_default_str();
+  cmd.add_option("--size-law", f.size_law,
+                 "diameter (the model: diameters uniform on (1 - w, 1 + w) d) or area (a variant: d^2 uniform on "
+                 "the same range, so the mean diameter is (1 + w^2/3) d)")
+      ->capture_default_str();
   cmd.add_option("--size-sampling", f.size_sampling,
                  "how the N diameters sample the uniform law: quantiles (the same sizes for every seed) or "
                  "independent (i.i.d. draws)")
@@ -56,6 +60,7 @@ void finish_spec(RunFlags& f) {
   f.spec.n = static_cast<std::size_t>(f.n);
   f.spec.size_sampling = size_sampling_from_string(f.size_sampling, "--size-sampling");
   f.spec.grain_body = grain_body_from_string(f.grain_body, "--grain-body");
+  f.spec.size_law = size_law_from_string(f.size_law, "--size-law");
   f.spec.validate();
 }
 

@@ -30,6 +30,7 @@ struct RunFlags {
   std::string out = "run.json";
   std::string size_sampling = "quantiles";
   std::string grain_body = "disk";
+  std::string size_law = "diameter";
   bool quiet = false;
 };
 void add_state_point_flags(CLI::App& cmd, RunFlags& f);

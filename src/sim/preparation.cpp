@@ -19,6 +19,14 @@ GrainBody grain_body_from_string(const std::string& name, const std::string& fie
   throw InputError(field, "must be disk or sphere (got \"" + name + "\")");
 }
 
+const char* to_string(SizeLaw l) { return l == SizeLaw::UniformDiameter ? "diameter" : "area"; }
+
+SizeLaw size_law_from_string(const std::string& name, const std::string& field) {
+  if (name == "diameter") return SizeLaw::UniformDiameter;
+  if (name == "area") return SizeLaw::UniformArea;
+  throw InputError(field, "must be diameter or area (got \"" + name + "\")");
+}
+
 const char* to_string(SizeSampling s) { return s == SizeSampling::Quantiles ? "quantiles" : "independent"; }
 
 SizeSampling size_sampling_from_string(const std::string& name, const std::string& field) {
@@ -31,13 +39,19 @@ namespace {
 // the N diameters, in the order the grains are placed
 std::vector<double> diameters(const PackingSpec& spec, Random& rng) {
   std::vector<double> d(spec.n);
-  const double span = spec.d_max - spec.d_min;
+  // the law's quantile function at x / n: uniform in d, or in d^2 (uniform in area)
+  const bool by_area = spec.law == SizeLaw::UniformArea;
+  const double lo = by_area ? spec.d_min * spec.d_min : spec.d_min, hi = by_area ? spec.d_max * spec.d_max : spec.d_max;
+  const double n = static_cast<double>(spec.n);
+  const auto quantile = [&](double x) {
+    const double v = lo + (hi - lo) * x / n;
+    return by_area ? std::sqrt(v) : v;
+  };
   if (spec.sizes == SizeSampling::Independent) {
-    for (double& v : d) v = rng.uniform(spec.d_min, spec.d_max);
+    for (double& v : d) v = by_area ? std::sqrt(rng.uniform(lo, hi)) : rng.uniform(lo, hi);
     return d;
   }
-  for (std::size_t k = 0; k < spec.n; ++k)
-    d[k] = spec.d_min + span * (static_cast<double>(k) + 0.5) / static_cast<double>(spec.n);
+  for (std::size_t k = 0; k < spec.n; ++k) d[k] = quantile(static_cast<double>(k) + 0.5);
   // Fisher-Yates with the run's stream: the placement order must not be sorted by size
   for (std::size_t k = spec.n - 1; k > 0; --k) {
     const auto j = static_cast<std::size_t>(rng.next_u64() % (k + 1));

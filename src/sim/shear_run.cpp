@@ -50,7 +50,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k : {"aspect", "grain_body"})
+  for (const char* k : {"aspect", "grain_body", "size_law"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -161,7 +161,9 @@ std::size_t smallest_grain_count(const ShearRunSpec& s) {
   // side at solid fraction phi is sqrt(N <A> / phi), <A> = pi/4 (1 + w^2/3) for uniform diameters
   const double w = s.polydispersity;
   const double reach = (1.0 + w) + s.skin;
-  const double mean_area = std::numbers::pi / 4.0 * (1.0 + w * w / 3.0);
+  // (uniform in area: <d^2> = ((1 - w)^2 + (1 + w)^2) / 2 = 1 + w^2)
+  const double mean_area =
+      std::numbers::pi / 4.0 * (s.size_law == SizeLaw::UniformArea ? 1.0 + w * w : 1.0 + w * w / 3.0);
   // the shorter side is sqrt(area / max(aspect, 1 / aspect))
   const double elongation = std::max(s.aspect, 1.0 / s.aspect);
   return static_cast<std::size_t>(std::floor(4.0 * reach * reach * kDensestFraction * elongation / mean_area)) + 1;
@@ -206,6 +208,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.target_error_psi > 0.0) j["target_error_psi"] = s.target_error_psi;
   // the model variants of issue 21, likewise only when not the standard model's
   if (s.grain_body != GrainBody::Disk) j["grain_body"] = to_string(s.grain_body);
+  if (s.size_law != SizeLaw::UniformDiameter) j["size_law"] = to_string(s.size_law);
   return j;
 }
 
@@ -262,6 +265,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.d_max = 1.0 + spec.polydispersity;
     ps.sizes = spec.size_sampling;
     ps.body = spec.grain_body;
+    ps.law = spec.size_law;
     ps.aspect = spec.aspect;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
@@ -470,6 +474,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"polydispersity", spec.polydispersity},
                        {"size_sampling", to_string(spec.size_sampling)},
                        {"grain_body", to_string(spec.grain_body)},
+                       {"size_law", to_string(spec.size_law)},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},

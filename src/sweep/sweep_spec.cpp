@@ -33,6 +33,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "polydispersity",
                                         "size_sampling",
                                         "grain_body",
+                                        "size_law",
                                         "max_overlap",
                                         "comment"};
 
@@ -125,6 +126,10 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
     if (!run["grain_body"].is_string())
       throw InputError("run.grain_body", "must be \"disk\" or \"sphere\" in " + source);
     base.grain_body = grain_body_from_string(run["grain_body"].get<std::string>(), "run.grain_body");
+  }
+  if (run.contains("size_law")) {
+    if (!run["size_law"].is_string()) throw InputError("run.size_law", "must be \"diameter\" or \"area\" in " + source);
+    base.size_law = size_law_from_string(run["size_law"].get<std::string>(), "run.size_law");
   }
   get("pressure_response_strain", base.response_strain);
   get("pressure_response_max_time", base.response_time_max);

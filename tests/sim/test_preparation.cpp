@@ -205,3 +205,27 @@ TEST(Preparation, SphereGrainsKeepTheirMassAndMomentThroughASavedState) {
     EXPECT_NE(std::string(e.what()).find("disk or sphere"), std::string::npos) << e.what();
   }
 }
+
+// Issue 21's size-law variant: d^2 uniform on the same range; the mean diameter is then
+// (1 + w^2/3) d, exactly in the limit of many grains. The model's law is left bitwise as it was.
+TEST(Preparation, SizesUniformInAreaAreTheQuantilesOfDSquared) {
+  PackingSpec spec;
+  spec.n = 400;
+  spec.law = SizeLaw::UniformArea;
+  std::vector<double> d = diameters_of(random_gas(spec, 1.0));
+  std::sort(d.begin(), d.end());
+  for (std::size_t k = 0; k < spec.n; ++k)
+    EXPECT_NEAR(d[k] * d[k], 0.64 + (1.44 - 0.64) * (static_cast<double>(k) + 0.5) / 400.0, 1e-12);
+  EXPECT_NEAR(mean(d), 1.0 + 0.04 / 3.0, 1e-5);
+  PackingSpec by_diameter;
+  by_diameter.n = 400;
+  std::vector<double> u = diameters_of(random_gas(by_diameter, 1.0));
+  std::sort(u.begin(), u.end());
+  const double span = by_diameter.d_max - by_diameter.d_min;
+  for (std::size_t k = 0; k < 400; ++k)
+    EXPECT_EQ(u[k], by_diameter.d_min + span * (static_cast<double>(k) + 0.5) / 400.0);  // bitwise
+  ShearRunSpec s;
+  EXPECT_FALSE(run_parameters(s).contains("size_law"));
+  s.size_law = SizeLaw::UniformArea;
+  EXPECT_EQ(run_parameters(s)["size_law"], "area");
+}

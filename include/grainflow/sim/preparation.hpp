@@ -17,6 +17,11 @@ namespace grainflow {
 // - Independent: N independent uniform draws (the sample mean diameter scatters by
 //   (d_max - d_min)/sqrt(12 N) between seeds).
 enum class SizeSampling { Quantiles, Independent };
+// the law of the diameters on [d_min, d_max] (docs/model.md section 2): uniform in d (the
+// model, the paper's "d +- 20%"), or a variant (issue 21) uniform in area, d^2 uniform
+enum class SizeLaw { UniformDiameter, UniformArea };
+const char* to_string(SizeLaw l);
+SizeLaw size_law_from_string(const std::string& name, const std::string& field);
 const char* to_string(GrainBody b);
 GrainBody grain_body_from_string(const std::string& name, const std::string& field);
 const char* to_string(SizeSampling s);
@@ -28,6 +33,7 @@ struct PackingSpec {
   double d_min = 0.8, d_max = 1.2;  // diameters uniform in [d_min, d_max] [d]
   SizeSampling sizes = SizeSampling::Quantiles;
   GrainBody body = GrainBody::Disk;
+  SizeLaw law = SizeLaw::UniformDiameter;
   double initial_fraction = 0.4;  // solid fraction of the random gas before compression
   std::uint64_t seed = 1;
   double aspect = 1.0;  // Lx / Ly of the cell (the compression keeps it, to a few per cent)

@@ -40,6 +40,7 @@ struct ShearRunSpec {
   double polydispersity = 0.2;                           // diameters uniform in d (1 - w, 1 + w): the paper's d +- 20%
   SizeSampling size_sampling = SizeSampling::Quantiles;  // how the N diameters sample that law
   GrainBody grain_body = GrainBody::Disk;                // a variant (issue 21): sphere masses and moments
+  SizeLaw size_law = SizeLaw::UniformDiameter;           // a variant (issue 21): uniform in area
   double response_strain = 1.0;                          // pressure-control response time, in strain units ...
   double response_time_max = 0.0;                        // ... capped at this many t_i (0: no cap); see response_time()
   double samples_per_strain = 20.0;                      // the paper: 300 samples over 15 strain units
