@@ -30,6 +30,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "disk (the model: m = rho pi d^2/4, I = m d^2/8) or sphere (a variant: m = rho pi d^3/6, "
                  "I = m d^2/10), the mass and moment of inertia of a grain of diameter d")
       ->capture_default_str();
+  cmd.add_option("--damping", f.damping,
+                 "per-pair (the model: gamma_n = 2 zeta sqrt(m_eff k_n), every pair rebounds with e) or single (a "
+                 "variant: every pair the gamma_n of two mean grains; lighter pairs rebound with less than e)")
+      ->capture_default_str();
   cmd.add_option("--size-law", f.size_law,
                  "diameter (the model: diameters uniform on (1 - w, 1 + w) d) or area (a variant: d^2 uniform on "
                  "the same range, so the mean diameter is (1 + w^2/3) d)")
@@ -61,6 +65,9 @@ void finish_spec(RunFlags& f) {
   f.spec.size_sampling = size_sampling_from_string(f.size_sampling, "--size-sampling");
   f.spec.grain_body = grain_body_from_string(f.grain_body, "--grain-body");
   f.spec.size_law = size_law_from_string(f.size_law, "--size-law");
+  if (f.damping != "per-pair" && f.damping != "single")
+    throw InputError("--damping", "must be per-pair or single (got \"" + f.damping + "\")");
+  f.spec.single_damping = f.damping == "single";
   f.spec.validate();
 }
 

@@ -31,6 +31,7 @@ struct RunFlags {
   std::string size_sampling = "quantiles";
   std::string grain_body = "disk";
   std::string size_law = "diameter";
+  std::string damping = "per-pair";
   bool quiet = false;
 };
 void add_state_point_flags(CLI::App& cmd, RunFlags& f);

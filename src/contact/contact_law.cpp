@@ -38,9 +38,24 @@ double damping_ratio_for_restitution(double e) {
   return 0.5 * (lo + hi);
 }
 
-double ContactLaw::damping(double m_eff) const { return 2.0 * zeta * std::sqrt(m_eff * kn); }
+double ContactLaw::pair_damping_ratio(double m_eff) const {
+  return single_damping_mass > 0.0 ? zeta * std::sqrt(single_damping_mass / m_eff) : zeta;
+}
+
+double ContactLaw::damping(double m_eff) const {
+  // gamma_n = 2 zeta sqrt(m k_n) with the pair's own m, or one m for every pair (the variant)
+  return 2.0 * zeta * std::sqrt((single_damping_mass > 0.0 ? single_damping_mass : m_eff) * kn);
+}
 
 double ContactLaw::contact_duration(double m_eff) const {
+  if (single_damping_mass > 0.0) {
+    const double z = pair_damping_ratio(m_eff);
+    if (!(z < 1.0))
+      throw InputError("--damping", "one damping coefficient for all pairs overdamps a pair of reduced mass " +
+                                        std::to_string(m_eff) + " (damping ratio " + std::to_string(z) +
+                                        " >= 1): lower the polydispersity or use per-pair damping");
+    return clipped_duration_times_w0(z) * std::sqrt(m_eff / kn);
+  }
   return clipped_duration_times_w0(zeta) * std::sqrt(m_eff / kn);
 }
 
@@ -56,6 +71,9 @@ ContactLaw make_contact_law(const ContactSpec& spec) {
   law.kt = spec.kt_over_kn * law.kn;
   law.mu = spec.friction;
   law.zeta = damping_ratio_for_restitution(spec.restitution);
+  if (!(spec.single_damping_mass >= 0.0))
+    throw InputError("damping", "the single damping mass must be >= 0 (0: per-pair damping)");
+  law.single_damping_mass = spec.single_damping_mass;
   return law;
 }
 

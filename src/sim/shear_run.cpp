@@ -50,7 +50,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k : {"aspect", "grain_body", "size_law"})
+  for (const char* k : {"aspect", "grain_body", "size_law", "damping"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -61,6 +61,8 @@ SimParams sim_params(const ShearRunSpec& spec) {
   params.contact.restitution = spec.restitution;
   params.contact.friction = spec.friction;
   params.contact.kt_over_kn = spec.kt_over_kn;
+  // the variant: the reduced mass of two grains of the mean diameter d = 1
+  if (spec.single_damping) params.contact.single_damping_mass = 0.5 * grain_mass(spec.grain_body, 0.5, params.density);
   params.steps_per_collision = spec.steps_per_collision;
   params.skin = spec.skin;
   params.threads = spec.threads;
@@ -113,6 +115,7 @@ void ShearRunSpec::validate() const {
   require_range("polydispersity", polydispersity, 0.0, 0.9, false, "(size ratio up to 19)");
   require_range("aspect", aspect, 0.1, 10.0, false, "(Lx / Ly)");
   require_range("skin", skin, 0.0, 2.0, true, "[d]");
+  if (single_damping) (void)smallest_pair_collision_time(*this);  // refuses an overdamped lightest pair
   if (n < smallest_grain_count(*this)) {
     char msg[320];
     std::snprintf(msg, sizeof msg,
@@ -209,6 +212,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   // the model variants of issue 21, likewise only when not the standard model's
   if (s.grain_body != GrainBody::Disk) j["grain_body"] = to_string(s.grain_body);
   if (s.size_law != SizeLaw::UniformDiameter) j["size_law"] = to_string(s.size_law);
+  if (s.single_damping) j["damping"] = "single";
   return j;
 }
 
@@ -475,6 +479,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"size_sampling", to_string(spec.size_sampling)},
                        {"grain_body", to_string(spec.grain_body)},
                        {"size_law", to_string(spec.size_law)},
+                       {"damping", spec.single_damping ? "single" : "per-pair"},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},

@@ -34,6 +34,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "size_sampling",
                                         "grain_body",
                                         "size_law",
+                                        "damping",
                                         "max_overlap",
                                         "comment"};
 
@@ -130,6 +131,12 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   if (run.contains("size_law")) {
     if (!run["size_law"].is_string()) throw InputError("run.size_law", "must be \"diameter\" or \"area\" in " + source);
     base.size_law = size_law_from_string(run["size_law"].get<std::string>(), "run.size_law");
+  }
+  if (run.contains("damping")) {
+    const nlohmann::json& v = run["damping"];
+    if (!v.is_string() || (v != "per-pair" && v != "single"))
+      throw InputError("run.damping", "must be \"per-pair\" or \"single\" in " + source);
+    base.single_damping = v == "single";
   }
   get("pressure_response_strain", base.response_strain);
   get("pressure_response_max_time", base.response_time_max);

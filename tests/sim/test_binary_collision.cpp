@@ -15,7 +15,8 @@ struct Outcome {
   bool ever_attractive;
 };
 
-Outcome collide(double r1, double r2, double e, double nc, GrainBody body = GrainBody::Disk) {
+Outcome collide(double r1, double r2, double e, double nc, GrainBody body = GrainBody::Disk,
+                double single_damping_mass = 0.0) {
   Particles p;
   p.resize(2);
   p.set_grain(0, r1, 1.0, body);
@@ -26,6 +27,7 @@ Outcome collide(double r1, double r2, double e, double nc, GrainBody body = Grai
   SimParams sp;
   sp.contact.softness = 1e-3;
   sp.contact.restitution = e;
+  sp.contact.single_damping_mass = single_damping_mass;
   sp.contact.friction = 0.5;
   sp.steps_per_collision = nc;
   sp.control = CellControl::Fixed;
@@ -153,4 +155,20 @@ TEST(BinaryCollision, SpheresMassesGiveTheirRestitutionAndDuration) {
     // the collision time goes as the square root of the reduced mass: spheres are lighter here
     EXPECT_LT(sphere.duration, disk.duration);
   }
+}
+
+// Issue 21's damping variant: one coefficient for every pair, that of two mean grains (d = 1).
+// The mean pair still rebounds with e; a pair of d = 0.8 grains (reduced mass 0.64 of it) has
+// the damping ratio 1.25 zeta and the restitution of the clipped law at that ratio.
+TEST(BinaryCollision, OneDampingCoefficientForAllPairsGivesLightPairsLessRestitution) {
+  const double m_mean = 0.5 * std::numbers::pi * 0.25;  // two disks of d = 1
+  const Outcome mean_pair = collide(0.5, 0.5, 0.5, 1000.0, GrainBody::Disk, m_mean);
+  EXPECT_NEAR(mean_pair.restitution, 0.5, 1e-3);
+  const Outcome light = collide(0.4, 0.4, 0.5, 1000.0, GrainBody::Disk, m_mean);
+  const double zeta = damping_ratio_for_restitution(0.5);
+  EXPECT_NEAR(light.restitution, clipped_restitution(1.25 * zeta), 1e-3);
+  EXPECT_LT(light.restitution, 0.47);
+  EXPECT_NEAR(light.duration, light.expected_duration, 0.01 * light.expected_duration);
+  // per-pair damping (the model) gives the same pair e
+  EXPECT_NEAR(collide(0.4, 0.4, 0.5, 1000.0).restitution, 0.5, 1e-3);
 }

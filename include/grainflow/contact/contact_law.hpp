@@ -12,17 +12,26 @@ struct ContactSpec {
   double kt_over_kn = 0.5;   // tangential to normal stiffness ratio
   double pressure = 1.0;     // P, sets k_n = P d / K
   double diameter = 1.0;     // d, mean diameter
+  // a variant (issue 21): > 0 gives every pair the damping coefficient of a pair of this reduced
+  // mass, so only such pairs rebound with e; 0 (the model): each pair its own, all rebound with e
+  double single_damping_mass = 0.0;
 };
 
 struct ContactLaw {
-  double kn = 0.0;    // normal stiffness [P]
-  double kt = 0.0;    // tangential stiffness [P]
-  double mu = 0.0;    // Coulomb coefficient
-  double zeta = 0.0;  // damping ratio of the normal dashpot
+  double kn = 0.0;                   // normal stiffness [P]
+  double kt = 0.0;                   // tangential stiffness [P]
+  double mu = 0.0;                   // Coulomb coefficient
+  double zeta = 0.0;                 // damping ratio of the normal dashpot
+  double single_damping_mass = 0.0;  // see ContactSpec
+
+  // the damping ratio of a pair of reduced mass m_eff: zeta, or with one coefficient for all
+  // pairs zeta sqrt(single_damping_mass / m_eff) (lighter pairs are more damped)
+  double pair_damping_ratio(double m_eff) const;
 
   // gamma_n = 2 zeta sqrt(m_eff k_n) for a pair of reduced mass m_eff [rho d^2]
   double damping(double m_eff) const;
   // duration of a binary collision of reduced mass m_eff under the force-clipped law [t_i]
+  // (throws InputError if that pair would be overdamped, possible only with one coefficient)
   double contact_duration(double m_eff) const;
 };
 
