@@ -111,6 +111,23 @@ nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& 
 
   // z per point and observable
   nlohmann::json obs = nlohmann::json::object(), beyond = nlohmann::json::array();
+  // every common point's observables: A, B, B's deviation from A in percent and in combined errors
+  nlohmann::json by_point = nlohmann::json::array();
+  for (const PointKey& k : common) {
+    nlohmann::json row = {{"I", k.first}, {"K", k.second}, {"observables", nlohmann::json::object()}};
+    for (const char* o : kObservables) {
+      const auto ea = pa.at(k).obs.find(o), eb = pb.at(k).obs.find(o);
+      if (ea == pa.at(k).obs.end() || eb == pb.at(k).obs.end()) continue;
+      const double se = std::hypot(ea->second.stderr_, eb->second.stderr_);
+      const double d = eb->second.value - ea->second.value;
+      row["observables"][o] = {{"a", ea->second.value},
+                               {"b", eb->second.value},
+                               {"deviation_percent", ea->second.value != 0.0 ? 100.0 * d / ea->second.value : NAN},
+                               {"z", se > 0.0 ? d / se : NAN}};
+    }
+    by_point.push_back(std::move(row));
+  }
+  out["by_point"] = by_point;
   bool agree = !common.empty();
   std::vector<std::string> reasons;
   for (const char* o : kObservables) {
@@ -250,6 +267,27 @@ std::string compare_report(const nlohmann::json& c, const std::string& name_a, c
     std::snprintf(buf, sizeof buf, "%-14s %7.2f %9.2f  %-18s %d\n", it.key().c_str(), o["rms_z"].get<double>(),
                   o["max_abs_z"].get<double>(), at, o["n"].get<int>());
     s += buf;
+  }
+  if (c.contains("by_point") && !c["by_point"].empty()) {
+    s += "\nper state point: B's deviation from A in percent (and in combined standard errors, z)\n";
+    std::snprintf(buf, sizeof buf, "%-20s", "point");
+    s += buf;
+    for (const auto& [name, _] : c["by_point"][0]["observables"].items()) {
+      std::snprintf(buf, sizeof buf, " %17s", name.c_str());
+      s += buf;
+    }
+    s += "\n";
+    for (const auto& row : c["by_point"]) {
+      std::snprintf(buf, sizeof buf, "I=%-7g K=%-8g", row["I"].get<double>(), row["K"].get<double>());
+      s += buf;
+      for (const auto& [name, e] : row["observables"].items()) {
+        const double dev = e["deviation_percent"].is_number() ? e["deviation_percent"].get<double>() : NAN;
+        const double z = e["z"].is_number() ? e["z"].get<double>() : NAN;
+        std::snprintf(buf, sizeof buf, " %+8.2f%% (%+5.1f)", dev, z);
+        s += buf;
+      }
+      s += "\n";
+    }
   }
   if (!c["laws"].empty()) {
     s += "\nfitted laws (95% intervals)\n";

@@ -50,6 +50,20 @@ TEST(Compare, AMovedPointIsNamedWithItsZ) {
   const nlohmann::json small = compare_databases(reference(), moved("F", 0.1, 1e-3, 3.0));
   EXPECT_TRUE(small["beyond"].empty());
   EXPECT_NEAR(small["observables"]["F"]["max_abs_z"].get<double>(), 3.0 / std::sqrt(2.0), 1e-9);
+  // each common point's deviation in percent beside its z (issue 16: what the quick grid costs)
+  for (const auto& row : c["by_point"]) {
+    const auto& f = row["observables"]["F"];
+    if (row["I"] == 0.1 && row["K"] == 1e-3) {
+      EXPECT_NEAR(f["z"].get<double>(), 10.0 / std::sqrt(2.0), 1e-9);
+      EXPECT_NEAR(f["deviation_percent"].get<double>(),
+                  100.0 * (f["b"].get<double>() - f["a"].get<double>()) / f["a"].get<double>(), 1e-12);
+      EXPECT_GT(f["deviation_percent"].get<double>(), 0.0);
+    } else {
+      EXPECT_EQ(f["deviation_percent"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_EQ(c["by_point"].size(), 18u);
+  EXPECT_NE(compare_report(c, "a", "b").find("per state point"), std::string::npos);
 }
 
 TEST(Compare, AnObservableMovedEverywhereFailsOnItsRmsAndItsLaws) {
