@@ -448,7 +448,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       }
       if (out_of_time)
         throw RunInterrupted(
-            "wall limit reached at step " + std::to_string(k) +
+            std::string(signalled ? "stopped by a signal" : "wall limit reached") + " at step " + std::to_string(k) +
             (spec.checkpoint.empty() ? " (no checkpoint: the work is lost)" : "; checkpoint " + spec.checkpoint));
     }
   } catch (const SimulationError& e) {
