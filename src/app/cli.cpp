@@ -30,6 +30,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "disk (the model: m = rho pi d^2/4, I = m d^2/8) or sphere (a variant: m = rho pi d^3/6, "
                  "I = m d^2/10), the mass and moment of inertia of a grain of diameter d")
       ->capture_default_str();
+  cmd.add_option("--dashpot", f.dashpot,
+                 "clipped (the model: f_n = max(0, k_n delta + gamma_n v_n), never attractive) or unclipped (a "
+                 "variant: attractive at the end of a collision, zeta for that law)")
+      ->capture_default_str();
   cmd.add_option("--damping", f.damping,
                  "per-pair (the model: gamma_n = 2 zeta sqrt(m_eff k_n), every pair rebounds with e) or single (a "
                  "variant: every pair the gamma_n of two mean grains; lighter pairs rebound with less than e)")
@@ -68,6 +72,9 @@ void finish_spec(RunFlags& f) {
   if (f.damping != "per-pair" && f.damping != "single")
     throw InputError("--damping", "must be per-pair or single (got \"" + f.damping + "\")");
   f.spec.single_damping = f.damping == "single";
+  if (f.dashpot != "clipped" && f.dashpot != "unclipped")
+    throw InputError("--dashpot", "must be clipped or unclipped (got \"" + f.dashpot + "\")");
+  f.spec.unclipped_dashpot = f.dashpot == "unclipped";
   f.spec.validate();
 }
 

@@ -32,6 +32,7 @@ struct RunFlags {
   std::string grain_body = "disk";
   std::string size_law = "diameter";
   std::string damping = "per-pair";
+  std::string dashpot = "clipped";
   bool quiet = false;
 };
 void add_state_point_flags(CLI::App& cmd, RunFlags& f);

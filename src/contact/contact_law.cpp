@@ -38,6 +38,14 @@ double damping_ratio_for_restitution(double e) {
   return 0.5 * (lo + hi);
 }
 
+double unclipped_restitution(double zeta) { return std::exp(-zeta * std::numbers::pi / std::sqrt(1.0 - zeta * zeta)); }
+
+double unclipped_damping_ratio_for_restitution(double e) {
+  (void)damping_ratio_for_restitution(e);  // the same range check
+  const double l = std::log(e);
+  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+}
+
 double ContactLaw::pair_damping_ratio(double m_eff) const {
   return single_damping_mass > 0.0 ? zeta * std::sqrt(single_damping_mass / m_eff) : zeta;
 }
@@ -54,8 +62,9 @@ double ContactLaw::contact_duration(double m_eff) const {
       throw InputError("--damping", "one damping coefficient for all pairs overdamps a pair of reduced mass " +
                                         std::to_string(m_eff) + " (damping ratio " + std::to_string(z) +
                                         " >= 1): lower the polydispersity or use per-pair damping");
-    return clipped_duration_times_w0(z) * std::sqrt(m_eff / kn);
+    return (clipped ? clipped_duration_times_w0(z) : std::numbers::pi / std::sqrt(1.0 - z * z)) * std::sqrt(m_eff / kn);
   }
+  if (!clipped) return std::numbers::pi / std::sqrt(1.0 - zeta * zeta) * std::sqrt(m_eff / kn);
   return clipped_duration_times_w0(zeta) * std::sqrt(m_eff / kn);
 }
 
@@ -70,7 +79,9 @@ ContactLaw make_contact_law(const ContactSpec& spec) {
   law.kn = spec.pressure * spec.diameter / spec.softness;  // K = P d / k_n
   law.kt = spec.kt_over_kn * law.kn;
   law.mu = spec.friction;
-  law.zeta = damping_ratio_for_restitution(spec.restitution);
+  law.clipped = spec.clipped;
+  law.zeta = spec.clipped ? damping_ratio_for_restitution(spec.restitution)
+                          : unclipped_damping_ratio_for_restitution(spec.restitution);
   if (!(spec.single_damping_mass >= 0.0))
     throw InputError("damping", "the single damping mass must be >= 0 (0: per-pair damping)");
   law.single_damping_mass = spec.single_damping_mass;

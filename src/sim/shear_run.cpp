@@ -50,7 +50,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k : {"aspect", "grain_body", "size_law", "damping"})
+  for (const char* k : {"aspect", "grain_body", "size_law", "damping", "dashpot"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -62,6 +62,7 @@ SimParams sim_params(const ShearRunSpec& spec) {
   params.contact.friction = spec.friction;
   params.contact.kt_over_kn = spec.kt_over_kn;
   // the variant: the reduced mass of two grains of the mean diameter d = 1
+  params.contact.clipped = !spec.unclipped_dashpot;
   if (spec.single_damping) params.contact.single_damping_mass = 0.5 * grain_mass(spec.grain_body, 0.5, params.density);
   params.steps_per_collision = spec.steps_per_collision;
   params.skin = spec.skin;
@@ -213,6 +214,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.grain_body != GrainBody::Disk) j["grain_body"] = to_string(s.grain_body);
   if (s.size_law != SizeLaw::UniformDiameter) j["size_law"] = to_string(s.size_law);
   if (s.single_damping) j["damping"] = "single";
+  if (s.unclipped_dashpot) j["dashpot"] = "unclipped";
   return j;
 }
 
@@ -480,6 +482,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"grain_body", to_string(spec.grain_body)},
                        {"size_law", to_string(spec.size_law)},
                        {"damping", spec.single_damping ? "single" : "per-pair"},
+                       {"dashpot", spec.unclipped_dashpot ? "unclipped" : "clipped"},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},

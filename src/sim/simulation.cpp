@@ -211,7 +211,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     // compiler vectorises (8 pairs an AVX-512 instruction; 1.15x on the whole step); (c) the
     // spring and force slots back in list order, and the sums, in list order.
     std::array<double, 8> acc{};
-    auto force_blocks = [&](auto frictional) {
+    auto force_blocks = [&](auto frictional, auto clipped) {
       for (std::size_t c0 = 0; c0 < nt; c0 += kForceBlock) {
         const std::size_t m = std::min(kForceBlock, nt - c0);
         alignas(64) double gdvx[kForceBlock], gdvy[kForceBlock], gri[kForceBlock], grj[kForceBlock];
@@ -238,8 +238,9 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
           const PairKinematics kin =
               pair_kinematics(rdx, rdy, dist, gri[c], grj[c], gdvx[c], gdvy[c], gomi[c], gomj[c]);
           double spring = gxi[c];
-          const ContactForce f = frictional ? frictional_contact_force(l, ggam[c], kin, h, spring)
-                                            : frictionless_contact_force(l, ggam[c], kin, spring);
+          const ContactForce f = frictional
+                                     ? frictional_contact_force<decltype(clipped)::value>(l, ggam[c], kin, h, spring)
+                                     : frictionless_contact_force<decltype(clipped)::value>(l, ggam[c], kin, spring);
           gxi[c] = spring;
           // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
           ofx[c] = -f.fn * kin.nx - f.ft * kin.ny;
@@ -279,10 +280,19 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
         }
       }
     };
-    if (l.mu == 0.0)
-      force_blocks(std::false_type{});  // no tangential spring, torque or slip test
-    else
-      force_blocks(std::true_type{});
+    // the forms picked outside the loops: frictionless (no tangential spring, torque or slip
+    // test) or not; the clipped dashpot (the model) or the unclipped variant
+    if (l.clipped) {
+      if (l.mu == 0.0)
+        force_blocks(std::false_type{}, std::true_type{});
+      else
+        force_blocks(std::true_type{}, std::true_type{});
+    } else {
+      if (l.mu == 0.0)
+        force_blocks(std::false_type{}, std::false_type{});
+      else
+        force_blocks(std::true_type{}, std::false_type{});
+    }
     return acc;
   };
   // gather: each grain adds its pairs in list order, then those where it is the partner

@@ -35,6 +35,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "grain_body",
                                         "size_law",
                                         "damping",
+                                        "dashpot",
                                         "max_overlap",
                                         "comment"};
 
@@ -137,6 +138,12 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
     if (!v.is_string() || (v != "per-pair" && v != "single"))
       throw InputError("run.damping", "must be \"per-pair\" or \"single\" in " + source);
     base.single_damping = v == "single";
+  }
+  if (run.contains("dashpot")) {
+    const nlohmann::json& v = run["dashpot"];
+    if (!v.is_string() || (v != "clipped" && v != "unclipped"))
+      throw InputError("run.dashpot", "must be \"clipped\" or \"unclipped\" in " + source);
+    base.unclipped_dashpot = v == "unclipped";
   }
   get("pressure_response_strain", base.response_strain);
   get("pressure_response_max_time", base.response_time_max);

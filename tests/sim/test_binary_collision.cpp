@@ -16,7 +16,7 @@ struct Outcome {
 };
 
 Outcome collide(double r1, double r2, double e, double nc, GrainBody body = GrainBody::Disk,
-                double single_damping_mass = 0.0) {
+                double single_damping_mass = 0.0, bool clipped = true) {
   Particles p;
   p.resize(2);
   p.set_grain(0, r1, 1.0, body);
@@ -28,6 +28,7 @@ Outcome collide(double r1, double r2, double e, double nc, GrainBody body = Grai
   sp.contact.softness = 1e-3;
   sp.contact.restitution = e;
   sp.contact.single_damping_mass = single_damping_mass;
+  sp.contact.clipped = clipped;
   sp.contact.friction = 0.5;
   sp.steps_per_collision = nc;
   sp.control = CellControl::Fixed;
@@ -40,7 +41,7 @@ Outcome collide(double r1, double r2, double e, double nc, GrainBody body = Grai
     sim.step();
     const double fx0 = sim.particles().fx[0];  // force on grain 0 from 1: repulsive is -x
     if (fx0 > 0.0) attractive = true;
-    if (fx0 < 0.0) {
+    if (fx0 != 0.0) {  // the collision lasts while any force acts (an unclipped dashpot pulls at its end)
       ++force_steps;
       touched = true;
     } else if (touched) {
@@ -171,4 +172,17 @@ TEST(BinaryCollision, OneDampingCoefficientForAllPairsGivesLightPairsLessRestitu
   EXPECT_NEAR(light.duration, light.expected_duration, 0.01 * light.expected_duration);
   // per-pair damping (the model) gives the same pair e
   EXPECT_NEAR(collide(0.4, 0.4, 0.5, 1000.0).restitution, 0.5, 1e-3);
+}
+
+// Issue 21's dashpot variant: unclipped, the dashpot pulls at the end of the collision, which
+// lasts until the overlap closes (w t = pi); zeta = -ln e / sqrt(pi^2 + ln^2 e) gives e.
+TEST(BinaryCollision, AnUnclippedDashpotPullsAndStillGivesItsRestitution) {
+  for (double e : {0.5, 0.9}) {
+    const Outcome o = collide(0.5, 0.4, e, 1000.0, GrainBody::Disk, 0.0, false);
+    EXPECT_NEAR(o.restitution, e, 2e-3) << e;
+    EXPECT_TRUE(o.ever_attractive);
+    EXPECT_NEAR(o.duration, o.expected_duration, 0.01 * o.expected_duration);
+  }
+  EXPECT_NEAR(unclipped_restitution(unclipped_damping_ratio_for_restitution(0.5)), 0.5, 1e-12);
+  EXPECT_NEAR(unclipped_damping_ratio_for_restitution(0.5), 0.215454, 1e-6);  // docs/model.md section 3
 }

@@ -33,9 +33,14 @@ inline PairKinematics pair_kinematics(double dx, double dy, double dist, double 
   return k;
 }
 
-// f_n = max(0, k_n delta + gamma_n d(delta)/dt): never attractive.
+// f_n = max(0, k_n delta + gamma_n d(delta)/dt): never attractive. Unclipped (a variant,
+// issue 21), the dashpot pulls at the end of a collision: f_n = k_n delta + gamma_n d(delta)/dt.
+template <bool Clipped = true>
 inline double normal_force(double kn, double gamma_n, double delta, double vn) {
-  return std::max(0.0, kn * delta + gamma_n * vn);
+  if constexpr (Clipped)
+    return std::max(0.0, kn * delta + gamma_n * vn);
+  else
+    return kn * delta + gamma_n * vn;
 }
 
 struct TangentialForce {
@@ -64,21 +69,29 @@ struct ContactForce {
 
 // The two forms of the contact force, each without a test so that a loop over contacts
 // vectorises; contact_force picks one by mu.
+template <bool Clipped = true>
 inline ContactForce frictionless_contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k,
                                                double& xi) {
   xi = 0.0;  // frictionless: no spring to keep
-  return {normal_force(law.kn, gamma_n, k.delta, k.vn), 0.0, false};
+  return {normal_force<Clipped>(law.kn, gamma_n, k.delta, k.vn), 0.0, false};
 }
 
+template <bool Clipped = true>
 inline ContactForce frictional_contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
                                              double& xi) {
-  const double fn = normal_force(law.kn, gamma_n, k.delta, k.vn);
-  const TangentialForce t = tangential_force(law.kt, law.mu, fn, k.vt, dt, xi);
+  const double fn = normal_force<Clipped>(law.kn, gamma_n, k.delta, k.vn);
+  // the Coulomb cap is mu |f_n|: an attractive unclipped f_n caps by its magnitude
+  double cap_fn = fn;
+  if constexpr (!Clipped) cap_fn = std::abs(fn);
+  const TangentialForce t = tangential_force(law.kt, law.mu, cap_fn, k.vt, dt, xi);
   return {fn, t.ft, t.sliding};
 }
 
 inline ContactForce contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
                                   double& xi) {
+  if (!law.clipped)
+    return law.mu == 0.0 ? frictionless_contact_force<false>(law, gamma_n, k, xi)
+                         : frictional_contact_force<false>(law, gamma_n, k, dt, xi);
   return law.mu == 0.0 ? frictionless_contact_force(law, gamma_n, k, xi)
                        : frictional_contact_force(law, gamma_n, k, dt, xi);
 }

@@ -15,6 +15,9 @@ struct ContactSpec {
   // a variant (issue 21): > 0 gives every pair the damping coefficient of a pair of this reduced
   // mass, so only such pairs rebound with e; 0 (the model): each pair its own, all rebound with e
   double single_damping_mass = 0.0;
+  // a variant (issue 21): false leaves the dashpot unclipped (attractive at the end of a
+  // collision, as LAMMPS's damping tsuji without limit_damping), with zeta for that law
+  bool clipped = true;
 };
 
 struct ContactLaw {
@@ -23,6 +26,7 @@ struct ContactLaw {
   double mu = 0.0;                   // Coulomb coefficient
   double zeta = 0.0;                 // damping ratio of the normal dashpot
   double single_damping_mass = 0.0;  // see ContactSpec
+  bool clipped = true;               // see ContactSpec
 
   // the damping ratio of a pair of reduced mass m_eff: zeta, or with one coefficient for all
   // pairs zeta sqrt(single_damping_mass / m_eff) (lighter pairs are more damped)
@@ -44,6 +48,10 @@ ContactLaw make_contact_law(const ContactSpec& spec);
 // e = -delta'(t*)/v0 and the contact lasts t*.
 double clipped_restitution(double zeta);
 double clipped_duration_times_w0(double zeta);
+// The unclipped law: the contact ends when the overlap closes, at w t = pi, so
+// e = exp(-zeta pi / sqrt(1 - zeta^2)) and zeta = -ln e / sqrt(pi^2 + ln^2 e).
+double unclipped_damping_ratio_for_restitution(double e);
+double unclipped_restitution(double zeta);
 // inverse of clipped_restitution on [kMinRestitution, 1]
 double damping_ratio_for_restitution(double e);
 inline constexpr double kMinRestitution = 0.14;  // e at zeta -> 1 is exp(-2) = 0.135

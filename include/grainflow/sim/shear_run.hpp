@@ -42,6 +42,7 @@ struct ShearRunSpec {
   GrainBody grain_body = GrainBody::Disk;                // a variant (issue 21): sphere masses and moments
   SizeLaw size_law = SizeLaw::UniformDiameter;           // a variant (issue 21): uniform in area
   bool single_damping = false;       // a variant (issue 21): every pair the dashpot of two mean grains
+  bool unclipped_dashpot = false;    // a variant (issue 21): the normal dashpot may pull
   double response_strain = 1.0;      // pressure-control response time, in strain units ...
   double response_time_max = 0.0;    // ... capped at this many t_i (0: no cap); see response_time()
   double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units
