@@ -69,12 +69,14 @@ void finish_spec(RunFlags& f) {
   f.spec.size_sampling = size_sampling_from_string(f.size_sampling, "--size-sampling");
   f.spec.grain_body = grain_body_from_string(f.grain_body, "--grain-body");
   f.spec.size_law = size_law_from_string(f.size_law, "--size-law");
-  if (f.damping != "per-pair" && f.damping != "single")
-    throw InputError("--damping", "must be per-pair or single (got \"" + f.damping + "\")");
-  f.spec.single_damping = f.damping == "single";
-  if (f.dashpot != "clipped" && f.dashpot != "unclipped")
-    throw InputError("--dashpot", "must be clipped or unclipped (got \"" + f.dashpot + "\")");
-  f.spec.unclipped_dashpot = f.dashpot == "unclipped";
+  // a two-way choice: whether `value` is the variant, refusing anything but the two names
+  auto is_variant = [](const char* flag, const std::string& value, const char* model, const char* variant) {
+    if (value != model && value != variant)
+      throw InputError(flag, std::string("must be ") + model + " or " + variant + " (got \"" + value + "\")");
+    return value == variant;
+  };
+  f.spec.single_damping = is_variant("--damping", f.damping, "per-pair", "single");
+  f.spec.unclipped_dashpot = is_variant("--dashpot", f.dashpot, "clipped", "unclipped");
   f.spec.validate();
 }
 

@@ -40,28 +40,26 @@ nlohmann::json exponent_between(double x0, const Combined& a, double x1, const C
 nlohmann::json local_exponents(const std::vector<MeasuredPoint>& points, const nlohmann::json& paper_I,
                                const nlohmann::json& paper_K) {
   const auto at = combine(points);
-  nlohmann::json along_I = nlohmann::json::array(), along_K = nlohmann::json::array();
   // the map is ordered by (I, K): regroup by K for the I direction and by I for the K direction
   std::map<double, std::map<double, Combined>> by_K, by_I;
   for (const auto& [key, c] : at) {
     by_K[key.second][key.first] = c;
     by_I[key.first][key.second] = c;
   }
-  for (const auto& [K, line] : by_K)
-    for (auto it = line.begin(); std::next(it) != line.end() && it != line.end(); ++it) {
-      nlohmann::json e = exponent_between(it->first, it->second, std::next(it)->first, std::next(it)->second);
-      e["K"] = K;
-      e["paper"] = paper_I;
-      along_I.push_back(std::move(e));
-    }
-  for (const auto& [I, line] : by_I)
-    for (auto it = line.begin(); std::next(it) != line.end() && it != line.end(); ++it) {
-      nlohmann::json e = exponent_between(it->first, it->second, std::next(it)->first, std::next(it)->second);
-      e["I"] = I;
-      e["paper"] = paper_K;
-      along_K.push_back(std::move(e));
-    }
-  return {{"along_I", along_I}, {"along_K", along_K}};
+  // neighbours along each line of fixed `held` (K for the I direction, I for the K direction)
+  auto along = [](const std::map<double, std::map<double, Combined>>& lines, const char* held,
+                  const nlohmann::json& paper) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& [fixed, line] : lines)
+      for (auto it = line.begin(); it != line.end() && std::next(it) != line.end(); ++it) {
+        nlohmann::json e = exponent_between(it->first, it->second, std::next(it)->first, std::next(it)->second);
+        e[held] = fixed;
+        e["paper"] = paper;
+        out.push_back(std::move(e));
+      }
+    return out;
+  };
+  return {{"along_I", along(by_K, "K", paper_I)}, {"along_K", along(by_I, "I", paper_K)}};
 }
 
 }  // namespace grainflow
