@@ -23,6 +23,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
   cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
   cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")->capture_default_str();
+  cmd.add_option("--tangential-damping", s.tangential_damping,
+                 "gamma_t / gamma_n, in [0, 1]: 0 (the model) has no tangential dashpot; a variant adds f_t = "
+                 "-gamma_t v_t to the spring, inside the Coulomb cap")
+      ->capture_default_str();
   cmd.add_option("--polydispersity", s.polydispersity,
                  "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
       ->capture_default_str();

@@ -105,7 +105,11 @@ int db_export_csv(const DbFlags& f) {
                                         "Z",
                                         "sigma_yy_over_P",
                                         "granular_temperature",
-                                        "sliding_fraction"};
+                                        "sliding_fraction",
+                                        "F_once",
+                                        "F_magnitude",
+                                        "F_normal",
+                                        "dv_local_over_gd"};
   std::string csv = "I,K,N,seed,strain,status";
   for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
   csv += "\n";

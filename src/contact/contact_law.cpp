@@ -85,6 +85,10 @@ ContactLaw make_contact_law(const ContactSpec& spec) {
   if (!(spec.single_damping_mass >= 0.0))
     throw InputError("damping", "the single damping mass must be >= 0 (0: per-pair damping)");
   law.single_damping_mass = spec.single_damping_mass;
+  if (!(spec.tangential_damping >= 0.0 && spec.tangential_damping <= 1.0))
+    throw InputError("tangential-damping",
+                     "must be in [0, 1] (gamma_t / gamma_n; got " + std::to_string(spec.tangential_damping) + ")");
+  law.tangential_damping = spec.tangential_damping;
   return law;
 }
 

@@ -8,6 +8,7 @@
 #include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/measure/mean_error.hpp"
 #include "grainflow/measure/steady_state.hpp"
+#include "grainflow/sim/definition_sample.hpp"
 #include "grainflow/sim/layer_profile.hpp"
 
 namespace grainflow {
@@ -50,6 +51,9 @@ FlowMeasurement::FlowMeasurement(const Simulation& sim, MeasurementPlan plan)
       response_strain_(sim.params().pressure.response_time * sim.box().shear_rate()),
       step0_(sim.steps()),
       strain0_(sim.strain()),
+      modelled_delta_f_(sim.params().pressure.target *
+                        (1.0 + 2.5 * std::pow(sim.params().pressure.target / sim.law().kn, -0.25) *
+                                   std::pow(sim.box().shear_rate() / std::sqrt(sim.params().pressure.target), 0.75))),
       psi_(sim.particles().size(), plan.psi_max_lag, plan.psi_origin_every, plan.psi_group_size),
       vy_by_id_(sim.particles().size(), 0.0) {}
 
@@ -132,6 +136,12 @@ void FlowMeasurement::force_sample(const Simulation& sim) {
   A_.push_back(std::sqrt(std::max(0.0, saa / nn - (sa / nn) * (sa / nn))));         // delta a / (d / t_i^2)
   T_.push_back(0.5 * suu / nn);  // granular temperature per degree of freedom [(d/t_i)^2]
   ch.profile.accumulate(p, sim.box().ly());
+
+  const DefinitionSample alt = definition_sample(sim, kLayerBins);
+  F_once_.push_back(alt.fy_once / P_);
+  F_magnitude_.push_back(alt.f_magnitude / P_);
+  F_normal_.push_back(alt.f_normal / P_);
+  dv_local_.push_back(alt.vy_local / gd_);
 }
 
 void FlowMeasurement::layer_sample(const Simulation& sim) {
@@ -221,9 +231,11 @@ nlohmann::json error_json(const MeanError& e) {
 }
 
 nlohmann::json estimate(const std::vector<double>& series, std::size_t first, double scale = 1.0) {
-  if (first >= series.size())
+  const auto begin = series.begin() + static_cast<std::ptrdiff_t>(std::min(first, series.size()));
+  // NaN marks samples not taken (a series added after the run's checkpoint was written)
+  if (first >= series.size() || std::any_of(begin, series.end(), [](double x) { return std::isnan(x); }))
     return {{"value", nullptr}, {"stderr", nullptr}, {"n_eff", 0}, {"tau_int_samples", nullptr}, {"reliable", false}};
-  std::vector<double> v(series.begin() + static_cast<std::ptrdiff_t>(first), series.end());
+  std::vector<double> v(begin, series.end());
   for (double& x : v) x *= scale;
   return error_json(mean_error(v));
 }
@@ -298,6 +310,10 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   o["A"] = estimate(A_, first);
   o["da_over_dgd2"] = estimate(A_, first, 1.0 / (gd_ * gd_));
   o["granular_temperature"] = estimate(T_, first);
+  o["F_once"] = estimate(F_once_, first);
+  o["F_magnitude"] = estimate(F_magnitude_, first);
+  o["F_normal"] = estimate(F_normal_, first);
+  o["dv_local_over_gd"] = estimate(dv_local_, first);
 
   // histograms and profile of the chunks that lie wholly in the steady state
   const std::size_t c0 = (first + plan_.samples_per_chunk - 1) / plan_.samples_per_chunk;
@@ -336,6 +352,19 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
                {"n_eff", betas.size()},
                {"reliable", false},  // 8 groups at most: the scatter of 8 values is known to about 25%
                {"fit", {{"x_min", 1.0}, {"bins", tail.bins}, {"fit_stderr", tail.beta_stderr}}}};
+  // the fits the text leaves open: the range of x, and x scaled by the modelled delta f (eq. 3)
+  nlohmann::json& beta_alt = out["beta_definitions"];
+  auto tail_json = [&](double scale, double x_min) {
+    const TailFit t = exponential_tail(all.abs_fy.linear_pdf(200), scale, x_min);
+    return nlohmann::json{{"value", t.ok ? nlohmann::json(t.beta) : nlohmann::json(nullptr)},
+                          {"fit_stderr", t.beta_stderr},
+                          {"bins", t.bins},
+                          {"x_min", x_min},
+                          {"delta_f_over_Pd", scale / P_}};
+  };
+  beta_alt["measured_x_min_0.5"] = tail_json(delta_f, 0.5);
+  beta_alt["measured_x_min_2"] = tail_json(delta_f, 2.0);
+  beta_alt["modelled_x_min_1"] = tail_json(modelled_delta_f_, 1.0);
 
   // velocity persistence from the origin groups that start in the steady state
   const std::size_t g0 = first_psi_group(first);
@@ -416,6 +445,10 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
                    {"dv_over_gd", dv_},
                    {"A", A_},
                    {"granular_temperature", T_},
+                   {"F_once", F_once_},
+                   {"F_magnitude", F_magnitude_},
+                   {"F_normal", F_normal_},
+                   {"dv_local_over_gd", dv_local_},
                    {"L_y", ly_}};
   return out;
 }
@@ -440,7 +473,11 @@ nlohmann::json FlowMeasurement::state() const {
                  {"dv", dv_},
                  {"A", A_},
                  {"T", T_},
-                 {"ly", ly_}};
+                 {"ly", ly_},
+                 {"F_once", F_once_},
+                 {"F_magnitude", F_magnitude_},
+                 {"F_normal", F_normal_},
+                 {"dv_local", dv_local_}};
   j["chunks"] = nlohmann::json::array();
   for (const Chunk& c : chunks_)
     j["chunks"].push_back(
@@ -464,6 +501,12 @@ void FlowMeasurement::restore(const nlohmann::json& j) {
   strain_ = col("strain"), syy_ = col("syy"), sxy_ = col("sxy"), sxx_ = col("sxx"), mu_ = col("mu");
   phi_ = col("phi"), z_ = col("z"), slide_ = col("slide"), F_ = col("F"), F_abs_ = col("F_abs");
   mean_abs_fy_ = col("mean_abs_fy"), dv_ = col("dv"), A_ = col("A"), T_ = col("T"), ly_ = col("ly");
+  // a checkpoint written before these series existed: its samples are marked not taken (NaN)
+  auto col_or_untaken = [&](const char* k) {
+    return s.contains(k) ? col(k) : std::vector<double>(strain_.size(), std::nan(""));
+  };
+  F_once_ = col_or_untaken("F_once"), F_magnitude_ = col_or_untaken("F_magnitude");
+  F_normal_ = col_or_untaken("F_normal"), dv_local_ = col_or_untaken("dv_local");
   chunks_.clear();
   for (const auto& c : j.at("chunks"))
     chunks_.push_back({FineHistogram::from_state(c.at("abs_fy")), FineHistogram::from_state(c.at("vy")),

@@ -50,7 +50,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k : {"aspect", "grain_body", "size_law", "damping", "dashpot"})
+  for (const char* k : {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -63,6 +63,7 @@ SimParams sim_params(const ShearRunSpec& spec) {
   params.contact.kt_over_kn = spec.kt_over_kn;
   // the variant: the reduced mass of two grains of the mean diameter d = 1
   params.contact.clipped = !spec.unclipped_dashpot;
+  params.contact.tangential_damping = spec.tangential_damping;
   if (spec.single_damping) params.contact.single_damping_mass = 0.5 * grain_mass(spec.grain_body, 0.5, params.density);
   params.steps_per_collision = spec.steps_per_collision;
   params.skin = spec.skin;
@@ -143,6 +144,7 @@ void ShearRunSpec::validate() const {
   require_range("e", restitution, kMinRestitution, 1.0, false);
   require_range("mu", friction, 0.0, 10.0, false);
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
+  require_range("tangential-damping", tangential_damping, 0.0, 1.0, false, "gamma_t / gamma_n");
   require_range("max-overlap", max_overlap, 0.0, 1.0, true, "of the smaller diameter");
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
   if (response_time_max != 0.0)
@@ -215,6 +217,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.size_law != SizeLaw::UniformDiameter) j["size_law"] = to_string(s.size_law);
   if (s.single_damping) j["damping"] = "single";
   if (s.unclipped_dashpot) j["dashpot"] = "unclipped";
+  if (s.tangential_damping > 0.0) j["tangential_damping"] = s.tangential_damping;
   return j;
 }
 
@@ -483,6 +486,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"size_law", to_string(spec.size_law)},
                        {"damping", spec.single_damping ? "single" : "per-pair"},
                        {"dashpot", spec.unclipped_dashpot ? "unclipped" : "clipped"},
+                       {"tangential_damping", spec.tangential_damping},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},

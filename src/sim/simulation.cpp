@@ -211,7 +211,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     // compiler vectorises (8 pairs an AVX-512 instruction; 1.15x on the whole step); (c) the
     // spring and force slots back in list order, and the sums, in list order.
     std::array<double, 8> acc{};
-    auto force_blocks = [&](auto frictional, auto clipped) {
+    auto force_blocks = [&](auto frictional, auto clipped, auto damped) {
       for (std::size_t c0 = 0; c0 < nt; c0 += kForceBlock) {
         const std::size_t m = std::min(kForceBlock, nt - c0);
         alignas(64) double gdvx[kForceBlock], gdvy[kForceBlock], gri[kForceBlock], grj[kForceBlock];
@@ -239,7 +239,8 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
               pair_kinematics(rdx, rdy, dist, gri[c], grj[c], gdvx[c], gdvy[c], gomi[c], gomj[c]);
           double spring = gxi[c];
           const ContactForce f = frictional
-                                     ? frictional_contact_force<decltype(clipped)::value>(l, ggam[c], kin, h, spring)
+                                     ? frictional_contact_force<decltype(clipped)::value, decltype(damped)::value>(
+                                           l, ggam[c], kin, h, spring)
                                      : frictionless_contact_force<decltype(clipped)::value>(l, ggam[c], kin, spring);
           gxi[c] = spring;
           // force on i: -f_n n + f_t t, with t = (-n_y, n_x)
@@ -281,18 +282,20 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       }
     };
     // the forms picked outside the loops: frictionless (no tangential spring, torque or slip
-    // test) or not; the clipped dashpot (the model) or the unclipped variant
-    if (l.clipped) {
-      if (l.mu == 0.0)
-        force_blocks(std::false_type{}, std::true_type{});
+    // test) or not; the clipped dashpot (the model) or the unclipped variant; no tangential
+    // dashpot (the model) or one (a variant). Each flag a compile-time constant in the loop.
+    auto with_flag = [](bool on, auto&& next) {
+      if (on)
+        next(std::true_type{});
       else
-        force_blocks(std::true_type{}, std::true_type{});
-    } else {
-      if (l.mu == 0.0)
-        force_blocks(std::false_type{}, std::false_type{});
-      else
-        force_blocks(std::true_type{}, std::false_type{});
-    }
+        next(std::false_type{});
+    };
+    with_flag(l.mu != 0.0, [&](auto frictional) {
+      with_flag(l.clipped, [&](auto clipped) {
+        with_flag(l.mu != 0.0 && l.tangential_damping > 0.0,
+                  [&](auto damped) { force_blocks(frictional, clipped, damped); });
+      });
+    });
     return acc;
   };
   // gather: each grain adds its pairs in list order, then those where it is the partner

@@ -36,6 +36,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "size_law",
                                         "damping",
                                         "dashpot",
+                                        "tangential_damping",
                                         "max_overlap",
                                         "comment"};
 
@@ -117,6 +118,7 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   get("restitution", base.restitution);
   get("friction", base.friction);
   get("kt_over_kn", base.kt_over_kn);
+  get("tangential_damping", base.tangential_damping);
   get("polydispersity", base.polydispersity);
   get("max_overlap", base.max_overlap);
   if (run.contains("size_sampling")) {

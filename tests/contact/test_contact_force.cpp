@@ -83,3 +83,39 @@ TEST(ContactForce, FrictionlessContactKeepsNoSpring) {
   EXPECT_EQ(f.ft, 0.0);
   EXPECT_EQ(xi, 0.0);
 }
+
+// Issue 21's variant: a tangential dashpot adds -gamma_t v_t to the spring's force, and on slip
+// the spring carries the capped force less the dashpot's part, so that the next step starts
+// from the Coulomb limit (as LAMMPS's linear_history)
+TEST(TangentialForce, ADashpotAddsItsForceAndSlipKeepsTheCap) {
+  double xi = 0.0;
+  const TangentialForce stick = tangential_force<true>(500.0, 0.5, 2.0, 0.1, 0.01, xi, 2.0);
+  EXPECT_FALSE(stick.sliding);
+  EXPECT_DOUBLE_EQ(xi, 1e-3);
+  EXPECT_DOUBLE_EQ(stick.ft, -0.5 - 0.2);  // -k_t xi - gamma_t v_t
+  xi = 0.0;
+  const TangentialForce slip = tangential_force<true>(500.0, 0.5, 2.0, 0.1, 0.01, xi, 20.0);  // trial -2.5, cap 1
+  EXPECT_TRUE(slip.sliding);
+  EXPECT_DOUBLE_EQ(slip.ft, -1.0);
+  EXPECT_NEAR(-500.0 * xi - 20.0 * 0.1, -1.0, 1e-12);  // spring and dashpot together carry the cap
+  // undamped, the same slip leaves the spring at the cap alone
+  xi = 0.0;
+  tangential_force(500.0, 0.5, 2.0, 1.0, 0.01, xi);
+  EXPECT_DOUBLE_EQ(xi, 1.0 / 500.0);
+}
+
+TEST(ContactForce, TangentialDampingActsOnlyWhenSetAndFrictional) {
+  const PairKinematics k = pair_kinematics(0.95, 0.0, 0.95, 0.5, 0.5, 0.0, 0.2, 0.0, 0.0);  // v_t = 0.2
+  ContactLaw damped = law_with(0.5);
+  damped.tangential_damping = 0.5;
+  double xi_plain = 0.0, xi_damped = 0.0;
+  const ContactForce plain = contact_force(law_with(0.5), 4.0, k, 1e-3, xi_plain);
+  const ContactForce with = contact_force(damped, 4.0, k, 1e-3, xi_damped);
+  EXPECT_EQ(xi_plain, xi_damped);
+  EXPECT_DOUBLE_EQ(with.ft - plain.ft, -0.5 * 4.0 * 0.2);  // gamma_t = 0.5 gamma_n
+  EXPECT_EQ(with.fn, plain.fn);
+  ContactLaw frictionless = law_with(0.0);
+  frictionless.tangential_damping = 0.5;
+  double xi = 0.0;
+  EXPECT_EQ(contact_force(frictionless, 4.0, k, 1e-3, xi).ft, 0.0);
+}

@@ -16,7 +16,7 @@ struct Outcome {
 };
 
 Outcome collide(double r1, double r2, double e, double nc, GrainBody body = GrainBody::Disk,
-                double single_damping_mass = 0.0, bool clipped = true) {
+                double single_damping_mass = 0.0, bool clipped = true, double tangential_damping = 0.0) {
   Particles p;
   p.resize(2);
   p.set_grain(0, r1, 1.0, body);
@@ -29,6 +29,7 @@ Outcome collide(double r1, double r2, double e, double nc, GrainBody body = Grai
   sp.contact.restitution = e;
   sp.contact.single_damping_mass = single_damping_mass;
   sp.contact.clipped = clipped;
+  sp.contact.tangential_damping = tangential_damping;
   sp.contact.friction = 0.5;
   sp.steps_per_collision = nc;
   sp.control = CellControl::Fixed;
@@ -185,4 +186,44 @@ TEST(BinaryCollision, AnUnclippedDashpotPullsAndStillGivesItsRestitution) {
   }
   EXPECT_NEAR(unclipped_restitution(unclipped_damping_ratio_for_restitution(0.5)), 0.5, 1e-12);
   EXPECT_NEAR(unclipped_damping_ratio_for_restitution(0.5), 0.215454, 1e-6);  // docs/model.md section 3
+}
+
+// Issue 21's tangential dashpot: a head-on collision has no sliding velocity, so it rebounds
+// exactly as without; an oblique, spinning one that sticks loses more energy with it, and more
+// the stronger it is.
+TEST(BinaryCollision, ATangentialDashpotDampsOnlyTheSlidingMotion) {
+  const Outcome head_on = collide(0.5, 0.4, 0.5, 1000.0, GrainBody::Disk, 0.0, true, 0.5);
+  const Outcome model = collide(0.5, 0.4, 0.5, 1000.0);
+  EXPECT_EQ(head_on.restitution, model.restitution);
+  auto energy_after_oblique = [](double tangential_damping) {
+    Particles p;
+    p.resize(2);
+    p.set_disk(0, 0.5, 1.0);
+    p.set_disk(1, 0.5, 1.0);
+    p.x = {8.0, 8.0 + 1.0 + 1e-3};
+    p.y = {10.0, 10.0};
+    p.vx = {0.5, -0.5};
+    p.omega = {0.2, 0.0};  // a small sliding velocity, which the spring holds: the contact sticks
+    SimParams sp;
+    sp.contact.softness = 1e-3;
+    sp.contact.restitution = 0.9;  // the same normal dashpot each time; gamma_t is a fraction of it
+    sp.contact.friction = 10.0;
+    sp.contact.tangential_damping = tangential_damping;
+    sp.steps_per_collision = 200.0;
+    sp.control = CellControl::Fixed;
+    sp.sort_every_builds = 0;
+    Simulation sim(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+    bool touched = false;
+    for (int s = 0; s < 100000; ++s) {
+      sim.step();
+      if (sim.forces().contacts > 0.0)
+        touched = true;
+      else if (touched)
+        break;
+    }
+    return sim.kinetic_energy();
+  };
+  const double none = energy_after_oblique(0.0), some = energy_after_oblique(0.3), more = energy_after_oblique(1.0);
+  EXPECT_LT(some, none);
+  EXPECT_LT(more, some);
 }

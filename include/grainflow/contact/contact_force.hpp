@@ -49,15 +49,22 @@ struct TangentialForce {
 };
 
 // Incremental spring xi += v_t dt, f_t = -k_t xi, capped at mu f_n; on slip the spring is
-// reset to the length that carries exactly mu f_n (Cundall & Strack 1979).
-inline TangentialForce tangential_force(double kt, double mu, double fn, double vt, double dt, double& xi) {
+// reset to the length that carries exactly mu f_n (Cundall & Strack 1979). Damped (a variant,
+// issue 21): f_t = -k_t xi - gamma_t v_t, and on slip the spring carries mu f_n with the
+// dashpot's part (as LAMMPS's linear_history).
+template <bool Damped = false>
+inline TangentialForce tangential_force(double kt, double mu, double fn, double vt, double dt, double& xi,
+                                        double gamma_t = 0.0) {
   xi += vt * dt;
-  const double trial = -kt * xi;
+  double trial = -kt * xi;
+  if constexpr (Damped) trial -= gamma_t * vt;
   const double cap = mu * fn;
   // selects, not branches: a pair loop meets slip at random (core/select.hpp)
   const bool sliding = !(std::abs(trial) <= cap);
   const double capped = std::copysign(cap, trial);
-  const double xi_slip = select(kt > 0.0, -capped * (1.0 / kt), 0.0);  // 1/k_t: hoisted out of a pair loop
+  double carried = capped;  // the spring's part of the capped force
+  if constexpr (Damped) carried += gamma_t * vt;
+  const double xi_slip = select(kt > 0.0, -carried * (1.0 / kt), 0.0);  // 1/k_t: hoisted out of a pair loop
   xi = select(sliding, xi_slip, xi);
   return {select(sliding, capped, trial), sliding};
 }
@@ -76,24 +83,30 @@ inline ContactForce frictionless_contact_force(const ContactLaw& law, double gam
   return {normal_force<Clipped>(law.kn, gamma_n, k.delta, k.vn), 0.0, false};
 }
 
-template <bool Clipped = true>
+template <bool Clipped = true, bool TangentiallyDamped = false>
 inline ContactForce frictional_contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
                                              double& xi) {
   const double fn = normal_force<Clipped>(law.kn, gamma_n, k.delta, k.vn);
   // the Coulomb cap is mu |f_n|: an attractive unclipped f_n caps by its magnitude
   double cap_fn = fn;
   if constexpr (!Clipped) cap_fn = std::abs(fn);
-  const TangentialForce t = tangential_force(law.kt, law.mu, cap_fn, k.vt, dt, xi);
+  const TangentialForce t =
+      tangential_force<TangentiallyDamped>(law.kt, law.mu, cap_fn, k.vt, dt, xi, law.tangential_damping * gamma_n);
   return {fn, t.ft, t.sliding};
 }
 
+// The form of the law for a pair: frictionless or not, clipped or not, tangentially damped or not.
 inline ContactForce contact_force(const ContactLaw& law, double gamma_n, const PairKinematics& k, double dt,
                                   double& xi) {
-  if (!law.clipped)
-    return law.mu == 0.0 ? frictionless_contact_force<false>(law, gamma_n, k, xi)
-                         : frictional_contact_force<false>(law, gamma_n, k, dt, xi);
-  return law.mu == 0.0 ? frictionless_contact_force(law, gamma_n, k, xi)
-                       : frictional_contact_force(law, gamma_n, k, dt, xi);
+  if (law.mu == 0.0)
+    return law.clipped ? frictionless_contact_force<true>(law, gamma_n, k, xi)
+                       : frictionless_contact_force<false>(law, gamma_n, k, xi);
+  const bool damped = law.tangential_damping > 0.0;
+  if (law.clipped)
+    return damped ? frictional_contact_force<true, true>(law, gamma_n, k, dt, xi)
+                  : frictional_contact_force<true, false>(law, gamma_n, k, dt, xi);
+  return damped ? frictional_contact_force<false, true>(law, gamma_n, k, dt, xi)
+                : frictional_contact_force<false, false>(law, gamma_n, k, dt, xi);
 }
 
 }  // namespace grainflow

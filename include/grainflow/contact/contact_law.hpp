@@ -18,6 +18,9 @@ struct ContactSpec {
   // a variant (issue 21): false leaves the dashpot unclipped (attractive at the end of a
   // collision, as LAMMPS's damping tsuji without limit_damping), with zeta for that law
   bool clipped = true;
+  // a variant (issue 21): > 0 adds a tangential dashpot gamma_t = this fraction of the pair's
+  // gamma_n (LAMMPS's xgammat); 0 (the model): no tangential damping
+  double tangential_damping = 0.0;
 };
 
 struct ContactLaw {
@@ -27,6 +30,7 @@ struct ContactLaw {
   double zeta = 0.0;                 // damping ratio of the normal dashpot
   double single_damping_mass = 0.0;  // see ContactSpec
   bool clipped = true;               // see ContactSpec
+  double tangential_damping = 0.0;   // gamma_t / gamma_n, see ContactSpec
 
   // the damping ratio of a pair of reduced mass m_eff: zeta, or with one coefficient for all
   // pairs zeta sqrt(single_damping_mass / m_eff) (lighter pairs are more damped)

@@ -108,6 +108,9 @@ class FlowMeasurement {
   // per force sample
   std::vector<std::int64_t> sample_step_;  // step of each force sample (relative to step0)
   std::vector<double> strain_, syy_, sxy_, sxx_, mu_, phi_, z_, slide_, F_, F_abs_, mean_abs_fy_, dv_, A_, T_, ly_;
+  // the readings the paper leaves open (sim/definition_sample.hpp), normalised as F and dv
+  std::vector<double> F_once_, F_magnitude_, F_normal_, dv_local_;
+  double modelled_delta_f_;  // P d (1 + 2.5 K^-1/4 I^3/4), the paper's eq. 3, for beta's rescaling
   std::vector<Chunk> chunks_;
   // stress summed over every step since the last sample
   double acc_sxx_ = 0, acc_sxy_ = 0, acc_syy_ = 0;

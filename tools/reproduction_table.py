@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""Issue 21's model and definition study: what each model variant does to the paper's laws.
+
+Each database holds one variant (sweeps/reproduction/<variant>.json) at three state points:
+(0.01, 1e-3) and (0.1, 1e-3) give the I exponents, (0.1, 1e-4) and (0.1, 1e-3) the K exponents.
+Values are seed means; errors are the seeds' scatter over sqrt(seeds) (an error bar from the
+seeds themselves, docs/error-bars.md). An exponent between two points is
+ln(y2 / y1) / ln(x2 / x1) with the two relative errors combined.
+
+    /usr/bin/python3 tools/reproduction_table.py results/reproduction/standard.json results/reproduction/*.json
+
+The first database is the baseline: every other row gets its difference in combined errors (z).
+"""
+import json
+import math
+import sys
+
+LO_I, HI_I, LO_K = (0.01, 1e-3), (0.1, 1e-3), (0.1, 1e-4)
+
+
+def load(path):
+    db = json.load(open(path))
+    by_point = {}
+    for r in db["records"].values():
+        if r.get("status") != "completed":
+            continue
+        p = r["parameters"]
+        by_point.setdefault((p["I"], p["K"]), []).append(r["result"])
+    return db.get("name", path), by_point
+
+
+def seed_mean(results, get):
+    v = [x for x in (get(r) for r in results) if x is not None]
+    if not v:
+        return None
+    m = sum(v) / len(v)
+    se = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v)) if len(v) > 1 else float("nan")
+    return m, se, len(v)
+
+
+def obs(name):
+    return lambda r: r["observables"][name]["value"]
+
+
+def beta_alt(name):
+    return lambda r: r.get("beta_definitions", {}).get(name, {}).get("value")
+
+
+def minus_one(get):
+    return lambda r: None if get(r) is None else get(r) - 1.0
+
+
+def exponent(a, b, ratio):
+    if a is None or b is None or a[0] <= 0 or b[0] <= 0:
+        return None
+    n = math.log(b[0] / a[0]) / math.log(ratio)
+    return n, math.hypot(a[1] / a[0], b[1] / b[0]) / abs(math.log(ratio))
+
+
+def scaled(a, factor):
+    return None if a is None else (a[0] * factor, a[1] * factor)
+
+
+def laws(by_point):
+    """The paper's laws from one variant's three points: (label, paper value, (value, error))."""
+    m = {pt: {} for pt in by_point}
+    for pt, results in by_point.items():
+        for key, get in {"F-1": minus_one(obs("F")), "A": obs("A"), "dv": obs("dv_over_gd"), "Psi": obs("Psi_gd"),
+                         "beta": obs("beta"), "beta_modelled": beta_alt("modelled_x_min_1")}.items():
+            m[pt][key] = seed_mean(results, get)
+    g = lambda pt, k: m.get(pt, {}).get(k)
+    I, K = HI_I
+    out = [
+        ("alpha = (F-1) / (K^-1/4 I^3/4) at (0.1, 1e-3)", 2.5, scaled(g(HI_I, "F-1"), K ** 0.25 / I ** 0.75)),
+        ("I exponent of F-1 (0.01 to 0.1)", 0.75, exponent(g(LO_I, "F-1"), g(HI_I, "F-1"), 10.0)),
+        ("K exponent of F-1 (1e-4 to 1e-3)", -0.25, exponent(g(LO_K, "F-1"), g(HI_I, "F-1"), 10.0)),
+        ("s = (F-1) / A at (0.1, 1e-3)", 1.0, None),
+        ("I exponent of A", 0.75, exponent(g(LO_I, "A"), g(HI_I, "A"), 10.0)),
+        ("K exponent of A", -0.25, exponent(g(LO_K, "A"), g(HI_I, "A"), 10.0)),
+        ("dv / (gd d) I^1/2 at (0.1, 1e-3)", 0.5, scaled(g(HI_I, "dv"), I ** 0.5)),
+        ("I exponent of dv/(gd d)", -0.5, exponent(g(LO_I, "dv"), g(HI_I, "dv"), 10.0)),
+        ("K exponent of dv/(gd d)", 0.0, exponent(g(LO_K, "dv"), g(HI_I, "dv"), 10.0)),
+        ("Psi gd / I^1/2 at (0.1, 1e-3)", 0.35, scaled(g(HI_I, "Psi"), I ** -0.5)),
+        ("I exponent of Psi gd", 0.5, exponent(g(LO_I, "Psi"), g(HI_I, "Psi"), 10.0)),
+        ("K exponent of Psi gd", 0.0, exponent(g(LO_K, "Psi"), g(HI_I, "Psi"), 10.0)),
+        ("beta (measured delta f) at (0.1, 1e-3)", 1.4, g(HI_I, "beta")),
+        ("beta (modelled delta f, eq. 3) at (0.1, 1e-3)", 1.4, g(HI_I, "beta_modelled")),
+    ]
+    fm, am = g(HI_I, "F-1"), g(HI_I, "A")
+    if fm and am:
+        s = fm[0] / am[0]
+        out[3] = (out[3][0], 1.0, (s, s * math.hypot(fm[1] / fm[0], am[1] / am[0])))
+    return out
+
+
+def fmt(v):
+    return "n/a" if v is None else f"{v[0]:.3f} ± {v[1]:.3f}"
+
+
+def z(v, base):
+    if v is None or base is None:
+        return ""
+    e = math.hypot(v[1], base[1])
+    return f" ({(v[0] - base[0]) / e:+.1f})" if e > 0 else ""
+
+
+def definitions(by_point):
+    """The readings the paper leaves open, at each point, from one variant (the standard model)."""
+    rows = [("F: RMS of f_y, both signs (ours)", obs("F")), ("F_once: sd of f_y, each contact once", obs("F_once")),
+            ("F_abs: sd of abs(f_y)", obs("F_abs")), ("F_magnitude: sd of abs(f)", obs("F_magnitude")),
+            ("F_normal: sd of f_n", obs("F_normal")), ("dv/(gd d): sd of v_y (ours)", obs("dv_over_gd")),
+            ("dv_local/(gd d): about each layer's mean", obs("dv_local_over_gd")),
+            ("Psi gd, window c = 5 (ours)", obs("Psi_gd")),
+            ("Psi gd, window c = 3", lambda r: r["psi"]["Psi_gd_by_window_c"]["3"]),
+            ("Psi gd, window c = 8", lambda r: r["psi"]["Psi_gd_by_window_c"]["8"]),
+            ("Psi gd, first zero of psi", lambda r: r["psi"]["Psi_gd_first_zero"]),
+            ("beta, x >= 1, measured delta f (ours)", obs("beta")),
+            ("beta, x >= 0.5, measured delta f", beta_alt("measured_x_min_0.5")),
+            ("beta, x >= 2, measured delta f", beta_alt("measured_x_min_2")),
+            ("beta, x >= 1, modelled delta f (eq. 3)", beta_alt("modelled_x_min_1"))]
+    pts = sorted(by_point)
+    print("| reading | " + " | ".join(f"({I:g}, {K:g})" for I, K in pts) + " |")
+    print("|---|" + "---|" * len(pts))
+    for label, get in rows:
+        print(f"| {label} | " + " | ".join(fmt(seed_mean(by_point[pt], get)) for pt in pts) + " |")
+
+
+def main():
+    dbs = [load(p) for p in dict.fromkeys(sys.argv[1:])]  # the baseline first, each once
+    if not dbs:
+        sys.exit(__doc__)
+    base = laws(dbs[0][1])
+    names = [n.replace("reproduction-", "") for n, _ in dbs]
+    print("### The paper's laws under each model variant (value ± error; for a variant, its difference "
+          "from the first column in combined errors)\n")
+    print("| law | paper | " + " | ".join(names) + " |")
+    print("|---|---|" + "---|" * len(dbs))
+    table = [laws(bp) for _, bp in dbs]
+    for row in range(len(base)):
+        label, paper, _ = base[row]
+        cells = [fmt(t[row][2]) + (z(t[row][2], base[row][2]) if k else "") for k, t in enumerate(table)]
+        print(f"| {label} | {paper:g} | " + " | ".join(cells) + " |")
+    seeds = sorted({len(v) for _, bp in dbs for v in bp.values()})
+    print(f"\nSeeds a point: {', '.join(map(str, seeds))}.\n")
+    print(f"### The readings the text leaves open ({names[0]})\n")
+    definitions(dbs[0][1])
+
+
+if __name__ == "__main__":
+    main()
