@@ -2,7 +2,7 @@
 # Issue 21's model study (docs/reproduction.md): every model variant of sweeps/reproduction/
 # at its three state points, into results/reproduction/<variant>.json (resumable: a database's
 # completed records are kept), then the table of the paper's laws under each variant and of
-# the readings the text leaves open, results/reproduction/table.md. About 25 minutes of both
+# the readings the text leaves open, results/reproduction/table.md. About 30 minutes of both
 # cores on a 2-core machine.
 #   tools/reproduction.sh [variant ...]   (default: all; standard first, the baseline)
 set -euo pipefail
@@ -10,13 +10,13 @@ cd "$(dirname "$0")/.."
 BUILD_TARGET=grainflow tools/setup.sh
 mkdir -p results/reproduction
 variants=("$@")
-[ ${#variants[@]} -eq 0 ] && variants=(standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1)
+[ ${#variants[@]} -eq 0 ] && variants=(standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped)
 for v in "${variants[@]}"; do
   build/grainflow sweep "sweeps/reproduction/$v.json" --db "results/reproduction/$v.json" \
     --checkpoint-dir "results/reproduction/checkpoints" --threads "$(nproc)"
 done
 dbs=()
-for v in standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1; do
+for v in standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped; do
   [ -f "results/reproduction/$v.json" ] && dbs+=("results/reproduction/$v.json")
 done
 /usr/bin/python3 tools/reproduction_table.py "${dbs[@]}" >results/reproduction/table.md

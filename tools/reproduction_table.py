@@ -13,6 +13,7 @@ The first database is the baseline: every other row gets its difference in combi
 """
 import json
 import math
+import os
 import sys
 
 LO_I, HI_I, LO_K = (0.01, 1e-3), (0.1, 1e-3), (0.1, 1e-4)
@@ -26,7 +27,7 @@ def load(path):
             continue
         p = r["parameters"]
         by_point.setdefault((p["I"], p["K"]), []).append(r["result"])
-    return db.get("name", path), by_point
+    return os.path.basename(path).removesuffix(".json"), by_point
 
 
 def seed_mean(results, get):
@@ -104,25 +105,50 @@ def z(v, base):
     return f" ({(v[0] - base[0]) / e:+.1f})" if e > 0 else ""
 
 
+def reading_laws(by_point, label, get, kind):
+    """The laws' numbers under one reading of F, dv, Psi or beta: a row of the definitions table."""
+    v = {pt: seed_mean(by_point[pt], get) for pt in by_point}
+    I, K = HI_I
+    if kind == "F":
+        fm = {pt: (x[0] - 1.0, x[1]) if x else None for pt, x in v.items()}
+        cells = [fmt(v.get(LO_I)), fmt(scaled(fm.get(HI_I), K ** 0.25 / I ** 0.75)),
+                 fmt(exponent(fm.get(LO_I), fm.get(HI_I), 10.0)), fmt(exponent(fm.get(LO_K), fm.get(HI_I), 10.0))]
+    elif kind == "dv":
+        cells = [fmt(v.get(LO_I)), fmt(scaled(v.get(HI_I), I ** 0.5)), fmt(exponent(v.get(LO_I), v.get(HI_I), 10.0)),
+                 fmt(exponent(v.get(LO_K), v.get(HI_I), 10.0))]
+    elif kind == "Psi":
+        cells = [fmt(v.get(LO_I)), fmt(scaled(v.get(HI_I), I ** -0.5)), fmt(exponent(v.get(LO_I), v.get(HI_I), 10.0)),
+                 fmt(exponent(v.get(LO_K), v.get(HI_I), 10.0))]
+    else:
+        cells = [fmt(v.get(pt)) for pt in (LO_I, HI_I, LO_K)]
+    print(f"| {label} | " + " | ".join(cells) + " |")
+
+
 def definitions(by_point):
-    """The readings the paper leaves open, at each point, from one variant (the standard model)."""
-    rows = [("F: RMS of f_y, both signs (ours)", obs("F")), ("F_once: sd of f_y, each contact once", obs("F_once")),
-            ("F_abs: sd of abs(f_y)", obs("F_abs")), ("F_magnitude: sd of abs(f)", obs("F_magnitude")),
-            ("F_normal: sd of f_n", obs("F_normal")), ("dv/(gd d): sd of v_y (ours)", obs("dv_over_gd")),
-            ("dv_local/(gd d): about each layer's mean", obs("dv_local_over_gd")),
-            ("Psi gd, window c = 5 (ours)", obs("Psi_gd")),
-            ("Psi gd, window c = 3", lambda r: r["psi"]["Psi_gd_by_window_c"]["3"]),
-            ("Psi gd, window c = 8", lambda r: r["psi"]["Psi_gd_by_window_c"]["8"]),
-            ("Psi gd, first zero of psi", lambda r: r["psi"]["Psi_gd_first_zero"]),
-            ("beta, x >= 1, measured delta f (ours)", obs("beta")),
-            ("beta, x >= 0.5, measured delta f", beta_alt("measured_x_min_0.5")),
-            ("beta, x >= 2, measured delta f", beta_alt("measured_x_min_2")),
-            ("beta, x >= 1, modelled delta f (eq. 3)", beta_alt("modelled_x_min_1"))]
-    pts = sorted(by_point)
-    print("| reading | " + " | ".join(f"({I:g}, {K:g})" for I, K in pts) + " |")
-    print("|---|" + "---|" * len(pts))
-    for label, get in rows:
-        print(f"| {label} | " + " | ".join(fmt(seed_mean(by_point[pt], get)) for pt in pts) + " |")
+    """The readings the paper leaves open, from one variant (the standard model)."""
+    print("| reading of delta f | F at (0.01, 1e-3) (paper: F -> 1 as I -> 0) | alpha at (0.1, 1e-3) (paper 2.5) "
+          "| I exponent of F-1 (0.75) | K exponent of F-1 (-0.25) |")
+    print("|---|---|---|---|---|")
+    for label, name in [("RMS of f_y, both signs (ours)", "F"), ("sd of f_y, each contact once", "F_once"),
+                        ("sd of abs(f_y)", "F_abs"), ("sd of abs(f)", "F_magnitude"), ("sd of f_n", "F_normal")]:
+        reading_laws(by_point, label, obs(name), "F")
+    print("\n| reading of delta v or Psi | at (0.01, 1e-3) | prefactor at (0.1, 1e-3) (paper 0.5; 0.35) "
+          "| I exponent (-0.5; 0.5) | K exponent (0) |")
+    print("|---|---|---|---|---|")
+    reading_laws(by_point, "dv/(gd d): sd of v_y (ours)", obs("dv_over_gd"), "dv")
+    reading_laws(by_point, "dv/(gd d): about each layer's mean v_y", obs("dv_local_over_gd"), "dv")
+    for label, get in [("Psi gd, window c = 5 (ours)", obs("Psi_gd")),
+                       ("Psi gd, window c = 3", lambda r: r["psi"]["Psi_gd_by_window_c"]["3"]),
+                       ("Psi gd, window c = 8", lambda r: r["psi"]["Psi_gd_by_window_c"]["8"]),
+                       ("Psi gd, first zero of psi", lambda r: r["psi"]["Psi_gd_first_zero"])]:
+        reading_laws(by_point, label, get, "Psi")
+    print("\n| fit of beta (paper 1.4) | (0.01, 1e-3) | (0.1, 1e-3) | (0.1, 1e-4) |")
+    print("|---|---|---|---|")
+    for label, get in [("x >= 1, measured delta f (ours)", obs("beta")),
+                       ("x >= 0.5, measured delta f", beta_alt("measured_x_min_0.5")),
+                       ("x >= 2, measured delta f", beta_alt("measured_x_min_2")),
+                       ("x >= 1, modelled delta f (eq. 3)", beta_alt("modelled_x_min_1"))]:
+        reading_laws(by_point, label, get, "beta")
 
 
 def main():

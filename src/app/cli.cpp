@@ -27,6 +27,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "gamma_t / gamma_n, in [0, 1]: 0 (the model) has no tangential dashpot; a variant adds f_t = "
                  "-gamma_t v_t to the spring, inside the Coulomb cap")
       ->capture_default_str();
+  cmd.add_option("--rolling-friction", s.rolling_friction,
+                 "mu_r, in [0, 1]: 0 (the model) has no rolling resistance; a variant adds a rolling spring of "
+                 "stiffness k_t on R* (omega_i - omega_j), its torque capped at mu_r R* f_n")
+      ->capture_default_str();
   cmd.add_option("--polydispersity", s.polydispersity,
                  "diameters uniform in d (1 - w, 1 + w); w in [0, 0.9], size ratio (1+w)/(1-w)")
       ->capture_default_str();

@@ -89,6 +89,12 @@ ContactLaw make_contact_law(const ContactSpec& spec) {
     throw InputError("tangential-damping",
                      "must be in [0, 1] (gamma_t / gamma_n; got " + std::to_string(spec.tangential_damping) + ")");
   law.tangential_damping = spec.tangential_damping;
+  if (!(spec.rolling_friction >= 0.0 && spec.rolling_friction <= 1.0))
+    throw InputError("rolling-friction", "must be in [0, 1] (got " + std::to_string(spec.rolling_friction) + ")");
+  if (spec.rolling_friction > 0.0 && !(spec.friction > 0.0 && spec.kt_over_kn > 0.0))
+    throw InputError("rolling-friction", "needs friction, mu > 0 and k_t > 0 (its spring has the stiffness k_t)");
+  law.mu_roll = spec.rolling_friction;
+  law.kr = law.kt;
   return law;
 }
 

@@ -50,7 +50,8 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k : {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping"})
+  for (const char* k :
+       {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping", "rolling_friction"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -64,6 +65,7 @@ SimParams sim_params(const ShearRunSpec& spec) {
   // the variant: the reduced mass of two grains of the mean diameter d = 1
   params.contact.clipped = !spec.unclipped_dashpot;
   params.contact.tangential_damping = spec.tangential_damping;
+  params.contact.rolling_friction = spec.rolling_friction;
   if (spec.single_damping) params.contact.single_damping_mass = 0.5 * grain_mass(spec.grain_body, 0.5, params.density);
   params.steps_per_collision = spec.steps_per_collision;
   params.skin = spec.skin;
@@ -145,6 +147,10 @@ void ShearRunSpec::validate() const {
   require_range("mu", friction, 0.0, 10.0, false);
   require_range("kt-ratio", kt_over_kn, 0.0, 1.0, false);
   require_range("tangential-damping", tangential_damping, 0.0, 1.0, false, "gamma_t / gamma_n");
+  require_range("rolling-friction", rolling_friction, 0.0, 1.0, false, "mu_r");
+  if (rolling_friction > 0.0 && !(friction > 0.0 && kt_over_kn > 0.0))
+    throw InputError("--rolling-friction",
+                     "needs --mu > 0 and --kt-ratio > 0: the rolling spring has the stiffness k_t");
   require_range("max-overlap", max_overlap, 0.0, 1.0, true, "of the smaller diameter");
   require_range("pressure-response", response_strain, 0.0, 1e3, true, "strain units");
   if (response_time_max != 0.0)
@@ -218,6 +224,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.single_damping) j["damping"] = "single";
   if (s.unclipped_dashpot) j["dashpot"] = "unclipped";
   if (s.tangential_damping > 0.0) j["tangential_damping"] = s.tangential_damping;
+  if (s.rolling_friction > 0.0) j["rolling_friction"] = s.rolling_friction;
   return j;
 }
 
@@ -487,6 +494,7 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
                        {"damping", spec.single_damping ? "single" : "per-pair"},
                        {"dashpot", spec.unclipped_dashpot ? "unclipped" : "clipped"},
                        {"tangential_damping", spec.tangential_damping},
+                       {"rolling_friction", spec.rolling_friction},
                        {"pressure_response_strain", spec.response_strain},
                        {"pressure_response_time", response_time(spec)},
                        {"samples_per_strain", spec.samples_per_strain},
@@ -529,7 +537,8 @@ nlohmann::json run_shear(const ShearRunSpec& spec, const Progress& progress) {
       {"stopped_because", stop_reason}};
   out["measurement_wall_s"] = meas.wall_seconds();
   out["measurement_fraction"] = meas.wall_seconds() / wall;
-  for (const char* part : {"observables", "psi", "pdfs", "velocity_profile", "layers", "homogeneity", "series"})
+  for (const char* part :
+       {"observables", "beta_definitions", "psi", "pdfs", "velocity_profile", "layers", "homogeneity", "series"})
     out[part] = measured[part];
   return out;
 }

@@ -109,15 +109,16 @@ void Simulation::sort_grains() {
 
   // springs keyed by the grains' new slots
   std::vector<std::uint32_t> a, b;
-  std::vector<double> xi;
+  std::vector<double> xi, roll;
   for (std::size_t k = 0; k < list_.pair_count(); ++k)
-    if (history_.xi[k] != 0.0) {
+    if (history_.holds(k)) {
       a.push_back(new_of_old[list_.owner[k]]);
       b.push_back(new_of_old[list_.partner[k]]);
       xi.push_back(history_.xi[k]);
+      if (!history_.roll.empty()) roll.push_back(history_.roll[k]);
     }
   p_.permute(order);
-  KeyedHistory keyed = keyed_history(n, a, b, xi);
+  KeyedHistory keyed = keyed_history(n, a, b, xi, roll);
   list_.row_start = std::move(keyed.rows);
   list_.partner = std::move(keyed.cols);
   history_ = std::move(keyed.history);
@@ -143,13 +144,18 @@ void Simulation::update_pair_constants() {
   pair_fx_.assign(n_pairs, 0.0);
   pair_fy_.assign(n_pairs, 0.0);
   pair_ft_.assign(n_pairs, 0.0);
+  if (law_.mu_roll > 0.0) {  // the rolling variant: its torque slots, and springs for a list made without
+    pair_tr_.assign(n_pairs, 0.0);
+    if (history_.roll.size() != n_pairs) history_.roll.assign(n_pairs, 0.0);
+  }
   // the slots are zero; a spring carried over from the old list is the only state to clear
   pair_live_.resize(n_pairs);
-  for (std::size_t k = 0; k < n_pairs; ++k) pair_live_[k] = history_.xi[k] != 0.0 ? 1 : 0;
+  for (std::size_t k = 0; k < n_pairs; ++k) pair_live_[k] = history_.holds(k) ? 1 : 0;
 }
 
 void Simulation::set_history(ContactHistory h) {
   history_ = std::move(h);
+  if (law_.mu_roll > 0.0 && history_.roll.size() != history_.xi.size()) history_.roll.assign(history_.xi.size(), 0.0);
   std::fill(pair_live_.begin(), pair_live_.end(), std::uint8_t{1});  // any spring may be set
 }
 
@@ -298,6 +304,28 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     });
     return acc;
   };
+  // The rolling variant (contact/contact_force.hpp rolling_force), a pass of its own over the
+  // chunk the force pass has just done, so that the model's loops stay exactly as they are:
+  // every pair without force forgets its rolling spring; a loaded pair advances it, with f_n
+  // read back from its force, -F_i . n.
+  double* roll = law_.mu_roll > 0.0 ? history_.roll.data() : nullptr;
+  double* ptr = law_.mu_roll > 0.0 ? pair_tr_.data() : nullptr;
+  auto rolling_range = [=](std::size_t lo, std::size_t hi) {
+    const LeesEdwardsBox b = box;
+    const ContactLaw l = law;
+    for (std::size_t k = lo; k < hi; ++k) {
+      if (pfx[k] == 0.0 && pfy[k] == 0.0) {
+        roll[k] = ptr[k] = 0.0;
+        continue;
+      }
+      const std::uint32_t i = owner[k], j = partner[k];
+      const ImageDisplacement r = b.minimum_image(x[j] - x[i], y[j] - y[i]);
+      const double dist = std::sqrt(r.dx * r.dx + r.dy * r.dy);
+      const double fn = std::abs(pfx[k] * r.dx + pfy[k] * r.dy) / dist;  // |f_n|: the cap of an unclipped one too
+      const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);          // R* = r_i r_j / (r_i + r_j)
+      ptr[k] = r_eff * rolling_force(l.kr, l.mu_roll, fn, r_eff * (om[i] - om[j]), dt, roll[k]);
+    }
+  };
   // gather: each grain adds its pairs in list order, then those where it is the partner
   const std::uint32_t *row = list_.row_start.data(), *col = list_.col_start.data(), *cp = list_.col_pair.data();
   double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
@@ -318,6 +346,12 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       fx[i] = gx;
       fy[i] = gy;
       tq[i] = rad[i] * gt;
+      if (ptr) {  // the rolling variant: R* f_r on the owner, -R* f_r on the partner
+        double gr = 0.0;
+        for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) gr += ptr[k];
+        for (std::uint32_t m = col[i]; m < col[i + 1]; ++m) gr -= ptr[cp[m]];
+        tq[i] += gr;
+      }
     }
   };
 
@@ -340,6 +374,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     pair_claims_.run([&](std::size_t c) {
       const Block b = chunk_block(c, n_pairs, kPairChunk);
       partials8_[c] = pair_range(b.lo, b.hi);
+      if (roll) rolling_range(b.lo, b.hi);
     });
 #pragma omp barrier
     // every pair force is in its slot
@@ -483,6 +518,7 @@ nlohmann::json Simulation::exact_state() const {
                {"col_start", list_.col_start},
                {"col_pair", list_.col_pair}};
   j["xi"] = history_.xi;
+  if (!history_.roll.empty()) j["roll"] = history_.roll;
   j["moved"] = {{"dx", moved_.dx}, {"dy", moved_.dy}, {"strain", moved_.strain}, {"log_dilation", moved_.log_dilation}};
   const ForceSummary& f = summary_;
   j["summary"] = {f.contact.xx,   f.contact.xy,   f.contact.yx, f.contact.yy,
@@ -511,6 +547,7 @@ void Simulation::restore_exact_state(const nlohmann::json& j) {
   list_.col_start = l.at("col_start").get<std::vector<std::uint32_t>>();
   list_.col_pair = l.at("col_pair").get<std::vector<std::uint32_t>>();
   history_.xi = j.at("xi").get<std::vector<double>>();
+  history_.roll = j.value("roll", std::vector<double>{});
   const auto& m = j.at("moved");
   moved_.dx = m.at("dx").get<std::vector<double>>();
   moved_.dy = m.at("dy").get<std::vector<double>>();

@@ -45,15 +45,18 @@ nlohmann::json state_to_json(const Simulation& sim, const nlohmann::json& made_w
   j["grains"]["id"] = p.id;
   // springs of the pairs in contact, keyed by the grains' ids (storage slots may change)
   std::vector<std::uint32_t> pi, pj;
-  std::vector<double> xi;
+  std::vector<double> xi, roll;
   const VerletList& list = sim.pairs();
+  const ContactHistory& h = sim.history();
   for (std::size_t k = 0; k < list.pair_count(); ++k)
-    if (sim.history().xi[k] != 0.0) {
+    if (h.holds(k)) {
       pi.push_back(p.id[list.owner[k]]);
       pj.push_back(p.id[list.partner[k]]);
-      xi.push_back(sim.history().xi[k]);
+      xi.push_back(h.xi[k]);
+      if (!h.roll.empty()) roll.push_back(h.roll[k]);
     }
   j["contacts"] = {{"i", pi}, {"j", pj}, {"xi", xi}};
+  if (!h.roll.empty()) j["contacts"]["roll"] = roll;  // the rolling variant's springs, for the pair (i, j)
   return j;
 }
 
@@ -96,7 +99,9 @@ SavedState state_from_json(const nlohmann::json& j, const std::string& source) {
     s.pair_i = j.at("contacts").at("i").get<std::vector<std::uint32_t>>();
     s.pair_j = j.at("contacts").at("j").get<std::vector<std::uint32_t>>();
     s.pair_xi = j.at("contacts").at("xi").get<std::vector<double>>();
-    if (s.pair_j.size() != s.pair_i.size() || s.pair_xi.size() != s.pair_i.size())
+    s.pair_roll = j.at("contacts").value("roll", std::vector<double>{});
+    if (s.pair_j.size() != s.pair_i.size() || s.pair_xi.size() != s.pair_i.size() ||
+        (!s.pair_roll.empty() && s.pair_roll.size() != s.pair_i.size()))
       throw InputError("state", source + ": contact columns differ in length");
     if (g.contains("id")) {
       s.grains.id = g.at("id").get<std::vector<std::uint32_t>>();
@@ -122,7 +127,7 @@ void restore_history(Simulation& sim, const SavedState& s) {
   }
   KeyedHistory saved;
   try {
-    saved = keyed_history(p.size(), a, b, s.pair_xi);
+    saved = keyed_history(p.size(), a, b, s.pair_xi, s.pair_roll);
   } catch (const std::out_of_range& e) {
     throw InputError("state", e.what());
   }

@@ -37,6 +37,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "damping",
                                         "dashpot",
                                         "tangential_damping",
+                                        "rolling_friction",
                                         "max_overlap",
                                         "comment"};
 
@@ -119,6 +120,7 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   get("friction", base.friction);
   get("kt_over_kn", base.kt_over_kn);
   get("tangential_damping", base.tangential_damping);
+  get("rolling_friction", base.rolling_friction);
   get("polydispersity", base.polydispersity);
   get("max_overlap", base.max_overlap);
   if (run.contains("size_sampling")) {

@@ -34,6 +34,8 @@ check "--grain-body: must be disk or sphere" --grain-body cube
 check "--size-law: must be diameter or area" --size-law volume
 check "--dashpot: must be clipped or unclipped" --dashpot sticky
 check "--tangential-damping: must be in" --tangential-damping 1.5
+check "--rolling-friction: must be in" --rolling-friction -0.1
+check "--rolling-friction: needs --mu > 0" --rolling-friction 0.1 --mu 0
 check "--I" --I 10
 check "--K: must be at most 0.01 (got 0.1): softer grains leave the rigid limit" --K 0.1
 check "--K: with --I 0.9: t_c gammadot = I sqrt(K) = 0.09" --I 0.9 --K 1e-2

@@ -119,3 +119,16 @@ TEST(ContactForce, TangentialDampingActsOnlyWhenSetAndFrictional) {
   double xi = 0.0;
   EXPECT_EQ(contact_force(frictionless, 4.0, k, 1e-3, xi).ft, 0.0);
 }
+
+// Issue 21's rolling variant: the rolling spring below its cap, and reset to it on rolling.
+TEST(RollingForce, SticksBelowItsCapAndRollsAtIt) {
+  double xr = 0.0;
+  EXPECT_DOUBLE_EQ(rolling_force(500.0, 0.1, 2.0, 0.01, 0.01, xr), -500.0 * 1e-4);  // -k_r xi_r, below 0.2
+  EXPECT_DOUBLE_EQ(xr, 1e-4);
+  xr = 0.0;
+  EXPECT_DOUBLE_EQ(rolling_force(500.0, 0.1, 2.0, 1.0, 0.01, xr), -0.2);  // trial -5, cap mu_r f_n = 0.2
+  EXPECT_DOUBLE_EQ(xr, 0.2 / 500.0);
+  xr = 1e-3;  // no normal force: nothing to resist with, the spring relaxes
+  EXPECT_EQ(rolling_force(500.0, 0.1, 0.0, 0.0, 0.01, xr), 0.0);
+  EXPECT_EQ(xr, 0.0);
+}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "grainflow/sim/simulation.hpp"
@@ -226,4 +227,59 @@ TEST(BinaryCollision, ATangentialDashpotDampsOnlyTheSlidingMotion) {
   const double none = energy_after_oblique(0.0), some = energy_after_oblique(0.3), more = energy_after_oblique(1.0);
   EXPECT_LT(some, none);
   EXPECT_LT(more, some);
+}
+
+// Issue 21's rolling variant: two equal disks that meet counter-rotating like gears (no sliding
+// velocity) keep rotating without it; with it, the rolling torques, equal and opposite, slow
+// the relative rotation and leave the pair's angular momentum and the normal rebound alone.
+// A checkpoint taken mid-collision carries the rolling spring: the run continues bitwise.
+TEST(BinaryCollision, RollingResistanceSlowsRelativeRotationOnly) {
+  struct Spun {
+    double restitution, relative_spin, spin_sum;
+  };
+  auto collide_spinning = [](double rolling_friction, bool checkpoint) {
+    Particles p;
+    p.resize(2);
+    p.set_disk(0, 0.5, 1.0);
+    p.set_disk(1, 0.5, 1.0);
+    p.x = {8.0, 8.0 + 1.0 + 1e-3};
+    p.y = {10.0, 10.0};
+    p.vx = {0.5, -0.5};
+    p.omega = {0.3, -0.3};  // omega_i r_i + omega_j r_j = 0: rolling, not sliding
+    SimParams sp;
+    sp.contact.softness = 1e-3;
+    sp.contact.restitution = 0.5;
+    sp.contact.friction = 0.5;
+    sp.contact.rolling_friction = rolling_friction;
+    sp.steps_per_collision = 200.0;
+    sp.control = CellControl::Fixed;
+    sp.sort_every_builds = 0;
+    auto sim = std::make_unique<Simulation>(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+    bool touched = false, saved = false;
+    for (int s = 0; s < 100000; ++s) {
+      sim->step();
+      if (sim->forces().contacts > 0.0) {
+        touched = true;
+        if (checkpoint && !saved && sim->history().roll.size() == 1 && sim->history().roll[0] != 0.0) {
+          const nlohmann::json state = sim->exact_state();
+          auto resumed = std::make_unique<Simulation>(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+          resumed->restore_exact_state(state);
+          sim = std::move(resumed);
+          saved = true;
+        }
+      } else if (touched) {
+        break;
+      }
+    }
+    const Particles& q = sim->particles();
+    return Spun{-(q.vx[0] - q.vx[1]) / 1.0, q.omega[0] - q.omega[1], q.omega[0] + q.omega[1]};
+  };
+  const Spun free = collide_spinning(0.0, false), resisted = collide_spinning(0.1, false);
+  EXPECT_NEAR(free.relative_spin, 0.6, 1e-12);  // no sliding velocity, no tangential force
+  EXPECT_LT(std::abs(resisted.relative_spin), 0.6 - 0.01);
+  EXPECT_NEAR(resisted.spin_sum, 0.0, 1e-12);  // equal and opposite torques
+  EXPECT_NEAR(resisted.restitution, free.restitution, 1e-12);
+  const Spun resumed = collide_spinning(0.1, true);
+  EXPECT_EQ(resumed.relative_spin, resisted.relative_spin);
+  EXPECT_EQ(resumed.restitution, resisted.restitution);
 }

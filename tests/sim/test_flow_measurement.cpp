@@ -49,6 +49,11 @@ TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
     const auto& e = r["observables"][k];
     EXPECT_LT(e["stderr"].get<double>() / e["value"].get<double>(), 0.05) << k;
   }
+  // the readings the paper leaves open reach the record (sim/definition_sample.hpp)
+  for (const char* k : {"F_once", "F_magnitude", "F_normal", "dv_local_over_gd"})
+    EXPECT_TRUE(r["observables"][k]["value"].is_number()) << k;
+  for (const char* k : {"measured_x_min_0.5", "measured_x_min_2", "modelled_x_min_1"})
+    EXPECT_TRUE(r["beta_definitions"][k]["value"].is_number()) << k;
   // the force PDF integrates to one
   const auto& pdf = r["pdfs"]["abs_fy"]["linear"];
   double s1 = 0.0;

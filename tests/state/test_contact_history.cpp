@@ -22,3 +22,33 @@ TEST(ContactHistory, StartsEmptyWithoutAnOldList) {
   ASSERT_EQ(h.xi.size(), 1u);
   EXPECT_EQ(h.xi[0], 0.0);
 }
+
+// The rolling variant's springs travel with the tangential ones, and stay empty without it.
+TEST(ContactHistory, CarriesRollingSpringsWithTheTangentialOnes) {
+  ContactHistory h;
+  h.xi = {0.1, 0.3, 0.12};
+  h.roll = {-0.01, 0.02, 0.0};
+  h.carry_over({0, 2, 3, 3, 3}, {1, 3, 2}, {0, 2, 3, 4, 4}, {2, 3, 2, 3});
+  ASSERT_EQ(h.roll.size(), 4u);
+  EXPECT_EQ(h.roll[0], 0.0);
+  EXPECT_EQ(h.roll[1], 0.02);  // 0-3 survives
+  EXPECT_EQ(h.roll[2], 0.0);
+  ContactHistory plain;
+  plain.xi = {0.1, 0.3, 0.12};
+  plain.carry_over({0, 2, 3, 3, 3}, {1, 3, 2}, {0, 2, 3, 4, 4}, {2, 3, 2, 3});
+  EXPECT_TRUE(plain.roll.empty());
+  // a pair with only a rolling spring is still held
+  EXPECT_FALSE(h.holds(0));
+  h.roll[0] = 1e-3;
+  EXPECT_TRUE(h.holds(0));
+}
+
+TEST(ContactHistory, KeyedRollingSpringChangesSignWithThePairsOrder) {
+  // R* (omega_i - omega_j) is odd in the pair: given as (2, 0), the spring of (0, 2) is its negative
+  const KeyedHistory k = keyed_history(3, {2, 0}, {0, 1}, {0.5, 0.25}, {0.125, 0.0625});
+  ASSERT_EQ(k.history.roll.size(), 2u);
+  EXPECT_EQ(k.cols, (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(k.history.xi, (std::vector<double>{0.25, 0.5}));         // the sliding spring is even
+  EXPECT_EQ(k.history.roll, (std::vector<double>{0.0625, -0.125}));  // the rolling one odd
+  EXPECT_TRUE(keyed_history(3, {2}, {0}, {0.5}).history.roll.empty());
+}

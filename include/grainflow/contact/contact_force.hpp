@@ -69,6 +69,21 @@ inline TangentialForce tangential_force(double kt, double mu, double fn, double 
   return {select(sliding, capped, trial), sliding};
 }
 
+// Rolling resistance (a variant, issue 21): a spring on the relative rolling displacement,
+// xi_r += R* (omega_i - omega_j) dt with R* = r_i r_j / (r_i + r_j), f_r = -k_r xi_r capped at
+// mu_r f_n and reset to the cap on rolling (Iwashita & Oda 1998, J. Eng. Mech. 124, 285; the
+// spring-slider of Ai et al. 2011, Powder Technol. 206, 269, without its dashpot). The torques
+// are R* f_r on i and -R* f_r on j: no force, and no net torque on the pair.
+inline double rolling_force(double kr, double mu_r, double fn, double v_roll, double dt, double& xi_r) {
+  xi_r += v_roll * dt;
+  const double trial = -kr * xi_r;
+  const double cap = mu_r * fn;
+  const bool rolling = !(std::abs(trial) <= cap);
+  const double capped = std::copysign(cap, trial);
+  xi_r = select(rolling, select(kr > 0.0, -capped * (1.0 / kr), 0.0), xi_r);
+  return select(rolling, capped, trial);
+}
+
 struct ContactForce {
   double fn, ft;  // normal (repulsive, >= 0) and tangential force magnitudes on i [P d]
   bool sliding;

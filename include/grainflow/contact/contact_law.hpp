@@ -21,6 +21,9 @@ struct ContactSpec {
   // a variant (issue 21): > 0 adds a tangential dashpot gamma_t = this fraction of the pair's
   // gamma_n (LAMMPS's xgammat); 0 (the model): no tangential damping
   double tangential_damping = 0.0;
+  // a variant (issue 21): > 0 adds rolling resistance, a rolling spring of stiffness k_t capped
+  // at this coefficient times f_n (docs/model.md section 4); 0 (the model): none
+  double rolling_friction = 0.0;
 };
 
 struct ContactLaw {
@@ -31,6 +34,8 @@ struct ContactLaw {
   double single_damping_mass = 0.0;  // see ContactSpec
   bool clipped = true;               // see ContactSpec
   double tangential_damping = 0.0;   // gamma_t / gamma_n, see ContactSpec
+  double mu_roll = 0.0;              // rolling friction coefficient, see ContactSpec
+  double kr = 0.0;                   // rolling stiffness [P], k_t
 
   // the damping ratio of a pair of reduced mass m_eff: zeta, or with one coefficient for all
   // pairs zeta sqrt(single_damping_mass / m_eff) (lighter pairs are more damped)

@@ -44,6 +44,7 @@ struct ShearRunSpec {
   bool single_damping = false;       // a variant (issue 21): every pair the dashpot of two mean grains
   bool unclipped_dashpot = false;    // a variant (issue 21): the normal dashpot may pull
   double tangential_damping = 0.0;   // a variant (issue 21): gamma_t / gamma_n, 0 for none
+  double rolling_friction = 0.0;     // a variant (issue 21): mu_r of rolling resistance, 0 for none
   double response_strain = 1.0;      // pressure-control response time, in strain units ...
   double response_time_max = 0.0;    // ... capped at this many t_i (0: no cap); see response_time()
   double samples_per_strain = 20.0;  // the paper: 300 samples over 15 strain units

@@ -146,6 +146,8 @@ class Simulation {
 
   // per-pair workspace, in list order
   std::vector<double> pair_gamma_, pair_fx_, pair_fy_, pair_ft_;
+  // the rolling-resistance variant's torque R* f_r on the owner (-R* f_r on the partner); empty without
+  std::vector<double> pair_tr_;
   // 1 where a pair's force slots or spring may be non-zero (it touched at the last evaluation,
   // or its spring was carried over): only those need clearing when the pair is apart
   std::vector<std::uint8_t> pair_live_;

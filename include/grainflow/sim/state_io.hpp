@@ -21,6 +21,7 @@ struct SavedState {
   nlohmann::json made_with;
   std::vector<std::uint32_t> pair_i, pair_j;
   std::vector<double> pair_xi;
+  std::vector<double> pair_roll;  // the rolling variant's springs; empty without it
 };
 
 SavedState state_from_json(const nlohmann::json& j, const std::string& source);
