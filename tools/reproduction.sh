@@ -2,7 +2,7 @@
 # Issue 21's model study (docs/reproduction.md): every model variant of sweeps/reproduction/
 # at its three state points, into results/reproduction/<variant>.json (resumable: a database's
 # completed records are kept), then the table of the paper's laws under each variant and of
-# the readings the text leaves open, results/reproduction/table.md. About 30 minutes of both
+# the readings the text leaves open, results/reproduction/table.md. About an hour of both
 # cores on a 2-core machine.
 #   tools/reproduction.sh [variant ...]   (default: all; standard first, the baseline)
 set -euo pipefail
@@ -10,14 +10,18 @@ cd "$(dirname "$0")/.."
 BUILD_TARGET=grainflow tools/setup.sh
 mkdir -p results/reproduction
 variants=("$@")
-[ ${#variants[@]} -eq 0 ] && variants=(standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped)
+[ ${#variants[@]} -eq 0 ] && variants=(standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped size-10000 size-40000)
 for v in "${variants[@]}"; do
   build/grainflow sweep "sweeps/reproduction/$v.json" --db "results/reproduction/$v.json" \
     --checkpoint-dir "results/reproduction/checkpoints" --threads "$(nproc)"
 done
 dbs=()
-for v in standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped; do
+for v in standard sphere area single-damping unclipped tangential-damping kt-2-7 kt-1 rolling area-unclipped size-10000 size-40000; do
   [ -f "results/reproduction/$v.json" ] && dbs+=("results/reproduction/$v.json")
 done
 /usr/bin/python3 tools/reproduction_table.py "${dbs[@]}" >results/reproduction/table.md
 echo "reproduction: results/reproduction/table.md" >&2
+# the paper's laws against the standard model (the quick grid's reference until the paper grid
+# is complete) and against the variants closest to the paper (docs/reproduction.md)
+/usr/bin/python3 tools/reproduction_figures.py results/reference/quick.json results/reproduction \
+  results/reproduction/figures standard area area-unclipped

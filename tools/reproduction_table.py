@@ -51,6 +51,22 @@ def minus_one(get):
     return lambda r: None if get(r) is None else get(r) - 1.0
 
 
+def random_walk_c(point):
+    """The paper's eq. 8, delta a = c delta v / sqrt(t_c Psi) with t_c = sqrt(K) t_i, solved for c
+    (d = t_i = 1): c = A sqrt(sqrt(K) Psi_gd / gd) / (dv_over_gd gd). The scenario holds if c is
+    the same at every point."""
+    I, K = point
+
+    def c(r):
+        o = r["observables"]
+        a, dv, psi = o["A"]["value"], o["dv_over_gd"]["value"], o["Psi_gd"]["value"]
+        if a is None or dv is None or psi is None:
+            return None
+        return a * math.sqrt(math.sqrt(K) * psi / I) / (dv * I)
+
+    return c
+
+
 def exponent(a, b, ratio):
     if a is None or b is None or a[0] <= 0 or b[0] <= 0:
         return None
@@ -67,7 +83,8 @@ def laws(by_point):
     m = {pt: {} for pt in by_point}
     for pt, results in by_point.items():
         for key, get in {"F-1": minus_one(obs("F")), "A": obs("A"), "dv": obs("dv_over_gd"), "Psi": obs("Psi_gd"),
-                         "beta": obs("beta"), "beta_modelled": beta_alt("modelled_x_min_1")}.items():
+                         "beta": obs("beta"), "beta_modelled": beta_alt("modelled_x_min_1"),
+                         "c_walk": random_walk_c(pt)}.items():
             m[pt][key] = seed_mean(results, get)
     g = lambda pt, k: m.get(pt, {}).get(k)
     I, K = HI_I
@@ -84,6 +101,9 @@ def laws(by_point):
         ("Psi gd / I^1/2 at (0.1, 1e-3)", 0.35, scaled(g(HI_I, "Psi"), I ** -0.5)),
         ("I exponent of Psi gd", 0.5, exponent(g(LO_I, "Psi"), g(HI_I, "Psi"), 10.0)),
         ("K exponent of Psi gd", 0.0, exponent(g(LO_K, "Psi"), g(HI_I, "Psi"), 10.0)),
+        ("c = delta a sqrt(t_c Psi) / delta v at (0.01, 1e-3) (eq. 8)", None, g(LO_I, "c_walk")),
+        ("c at (0.1, 1e-3)", None, g(HI_I, "c_walk")),
+        ("c at (0.1, 1e-4)", None, g(LO_K, "c_walk")),
         ("beta (measured delta f) at (0.1, 1e-3)", 1.4, g(HI_I, "beta")),
         ("beta (modelled delta f, eq. 3) at (0.1, 1e-3)", 1.4, g(HI_I, "beta_modelled")),
     ]
@@ -165,7 +185,7 @@ def main():
     for row in range(len(base)):
         label, paper, _ = base[row]
         cells = [fmt(t[row][2]) + (z(t[row][2], base[row][2]) if k else "") for k, t in enumerate(table)]
-        print(f"| {label} | {paper:g} | " + " | ".join(cells) + " |")
+        print(f"| {label} | {'-' if paper is None else f'{paper:g}'} | " + " | ".join(cells) + " |")
     seeds = sorted({len(v) for _, bp in dbs for v in bp.values()})
     print(f"\nSeeds a point: {', '.join(map(str, seeds))}.\n")
     print(f"### The readings the text leaves open ({names[0]})\n")
