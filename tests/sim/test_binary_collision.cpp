@@ -2,6 +2,7 @@
 // and its analytic contact duration, whatever the masses.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -53,6 +54,26 @@ Outcome collide(double r1, double r2, double e, double nc, GrainBody body = Grai
   const double v1 = sim.particles().vx[0] - sim.particles().vx[1];
   const double m1 = sim.particles().mass(0), m2 = sim.particles().mass(1);
   return {-v1 / v0, force_steps * sim.dt(), sim.law().contact_duration(m1 * m2 / (m1 + m2)), attractive};
+}
+
+// Two equal disks (d = 1) closing head-on at speed 1 with spins omega, and the contact law
+// `contact`, in a fixed cell: the set-up of the variants' spinning collisions.
+Simulation spinning_pair(std::array<double, 2> omega, const ContactSpec& contact) {
+  Particles p;
+  p.resize(2);
+  p.set_disk(0, 0.5, 1.0);
+  p.set_disk(1, 0.5, 1.0);
+  p.x = {8.0, 8.0 + 1.0 + 1e-3};
+  p.y = {10.0, 10.0};
+  p.vx = {0.5, -0.5};
+  p.omega = {omega[0], omega[1]};
+  SimParams sp;
+  sp.contact = contact;
+  sp.contact.softness = 1e-3;
+  sp.steps_per_collision = 200.0;
+  sp.control = CellControl::Fixed;
+  sp.sort_every_builds = 0;
+  return Simulation(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
 }
 }  // namespace
 
@@ -197,23 +218,12 @@ TEST(BinaryCollision, ATangentialDashpotDampsOnlyTheSlidingMotion) {
   const Outcome model = collide(0.5, 0.4, 0.5, 1000.0);
   EXPECT_EQ(head_on.restitution, model.restitution);
   auto energy_after_oblique = [](double tangential_damping) {
-    Particles p;
-    p.resize(2);
-    p.set_disk(0, 0.5, 1.0);
-    p.set_disk(1, 0.5, 1.0);
-    p.x = {8.0, 8.0 + 1.0 + 1e-3};
-    p.y = {10.0, 10.0};
-    p.vx = {0.5, -0.5};
-    p.omega = {0.2, 0.0};  // a small sliding velocity, which the spring holds: the contact sticks
-    SimParams sp;
-    sp.contact.softness = 1e-3;
-    sp.contact.restitution = 0.9;  // the same normal dashpot each time; gamma_t is a fraction of it
-    sp.contact.friction = 10.0;
-    sp.contact.tangential_damping = tangential_damping;
-    sp.steps_per_collision = 200.0;
-    sp.control = CellControl::Fixed;
-    sp.sort_every_builds = 0;
-    Simulation sim(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+    ContactSpec c;
+    c.restitution = 0.9;  // the same normal dashpot each time; gamma_t is a fraction of it
+    c.friction = 10.0;
+    c.tangential_damping = tangential_damping;
+    // a small sliding velocity, which the spring holds: the contact sticks
+    Simulation sim = spinning_pair({0.2, 0.0}, c);
     bool touched = false;
     for (int s = 0; s < 100000; ++s) {
       sim.step();
@@ -238,23 +248,12 @@ TEST(BinaryCollision, RollingResistanceSlowsRelativeRotationOnly) {
     double restitution, relative_spin, spin_sum;
   };
   auto collide_spinning = [](double rolling_friction, bool checkpoint) {
-    Particles p;
-    p.resize(2);
-    p.set_disk(0, 0.5, 1.0);
-    p.set_disk(1, 0.5, 1.0);
-    p.x = {8.0, 8.0 + 1.0 + 1e-3};
-    p.y = {10.0, 10.0};
-    p.vx = {0.5, -0.5};
-    p.omega = {0.3, -0.3};  // omega_i r_i + omega_j r_j = 0: rolling, not sliding
-    SimParams sp;
-    sp.contact.softness = 1e-3;
-    sp.contact.restitution = 0.5;
-    sp.contact.friction = 0.5;
-    sp.contact.rolling_friction = rolling_friction;
-    sp.steps_per_collision = 200.0;
-    sp.control = CellControl::Fixed;
-    sp.sort_every_builds = 0;
-    auto sim = std::make_unique<Simulation>(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+    ContactSpec c;
+    c.restitution = 0.5;
+    c.friction = 0.5;
+    c.rolling_friction = rolling_friction;
+    // omega_i r_i + omega_j r_j = 0: rolling, not sliding
+    auto sim = std::make_unique<Simulation>(spinning_pair({0.3, -0.3}, c));
     bool touched = false, saved = false;
     for (int s = 0; s < 100000; ++s) {
       sim->step();
@@ -262,7 +261,7 @@ TEST(BinaryCollision, RollingResistanceSlowsRelativeRotationOnly) {
         touched = true;
         if (checkpoint && !saved && sim->history().roll.size() == 1 && sim->history().roll[0] != 0.0) {
           const nlohmann::json state = sim->exact_state();
-          auto resumed = std::make_unique<Simulation>(sp, p, LeesEdwardsBox(20.0, 20.0, 0.0));
+          auto resumed = std::make_unique<Simulation>(spinning_pair({0.0, 0.0}, c));
           resumed->restore_exact_state(state);
           sim = std::move(resumed);
           saved = true;
