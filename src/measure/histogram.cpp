@@ -48,6 +48,12 @@ Pdf FineHistogram::linear_pdf(std::size_t bins) const {
   return from_edges(fine);
 }
 
+Pdf FineHistogram::on_edges_of(const Pdf& layout) const {
+  std::vector<long long> fine;
+  for (double e : layout.edges) fine.push_back(static_cast<long long>(std::round((e - origin_) / width_)));
+  return from_edges(fine);
+}
+
 Pdf FineHistogram::log_pdf(double start, double ratio) const {
   const auto [first, last] = occupied(counts_, lo_);
   (void)first;

@@ -333,24 +333,28 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   const double delta_f = o["F"]["value"].is_null() ? 1.0 : o["F"]["value"].get<double>() * P_;
   // exponential tail of the PDF of |f_y| / delta f above one delta f
   const Pdf abs_fy_log = all.abs_fy.log_pdf(0.02, 1.15);
-  const TailFit tail = exponential_tail(all.abs_fy.linear_pdf(200), delta_f, 1.0);
-  std::vector<double> betas;
-  for (const auto& h : beta_groups) {
-    const TailFit t = exponential_tail(h.linear_pdf(200), delta_f, 1.0);
-    if (t.ok) betas.push_back(t.beta);
+  // beta's error by the delete-one-group jackknife; each union of all groups but one is scaled
+  // by its own delta f, the mean of F over the steady samples outside the left-out group
+  std::vector<double> delta_f_without(n_groups, delta_f);
+  for (std::size_t g = 0; g < n_groups && !o["F"]["value"].is_null(); ++g) {
+    // group g holds the chunks c with (c - c0) n_groups / n_kept == g
+    const std::size_t c_lo = c0 + (g * n_kept + n_groups - 1) / n_groups;
+    const std::size_t c_hi = c0 + ((g + 1) * n_kept + n_groups - 1) / n_groups;
+    const std::size_t s_lo = c_lo * plan_.samples_per_chunk, s_hi = c_hi * plan_.samples_per_chunk;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t s = first; s < F_.size(); ++s)
+      if (s < s_lo || s >= s_hi) sum += F_[s], ++n;
+    if (n > 0) delta_f_without[g] = sum / static_cast<double>(n) * P_;
   }
-  double beta_se = NAN;
-  if (betas.size() >= 3) {
-    double m = 0, v = 0;
-    for (double b : betas) m += b;
-    m /= static_cast<double>(betas.size());
-    for (double b : betas) v += (b - m) * (b - m);
-    beta_se = std::sqrt(v / static_cast<double>(betas.size() - 1) / static_cast<double>(betas.size()));
-  }
+  const TailEstimate jack = exponential_tail_jackknife(beta_groups, delta_f, delta_f_without, 1.0);
+  const TailFit& tail = jack.fit;  // the groups' union is all.abs_fy
+  const double beta_se = jack.stderr_;
   o["beta"] = {{"value", tail.ok ? nlohmann::json(tail.beta) : nlohmann::json(nullptr)},
                {"stderr", std::isfinite(beta_se) ? nlohmann::json(beta_se) : nlohmann::json(nullptr)},
-               {"n_eff", betas.size()},
-               {"reliable", false},  // 8 groups at most: the scatter of 8 values is known to about 25%
+               {"n_eff", jack.replicas},
+               {"reliable", false},  // 8 groups at most: a jackknife over 8 is known to about 25%
+               {"method", "delete-one-group jackknife"},
                {"fit", {{"x_min", 1.0}, {"bins", tail.bins}, {"fit_stderr", tail.beta_stderr}}}};
   // the fits the text leaves open: the range of x, and x scaled by the modelled delta f (eq. 3)
   nlohmann::json& beta_alt = out["beta_definitions"];

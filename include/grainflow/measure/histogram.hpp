@@ -42,6 +42,9 @@ class FineHistogram {
 
   // about `bins` equal bins over the occupied range
   Pdf linear_pdf(std::size_t bins) const;
+  // this histogram on the bin edges of another PDF of the same fine binning (a sub-sample
+  // drawn on the layout of the whole, so that fits of both read the same bins)
+  Pdf on_edges_of(const Pdf& layout) const;
   // bins whose edges grow geometrically by `ratio` from `start` (> origin) to the last value
   Pdf log_pdf(double start, double ratio) const;
 
