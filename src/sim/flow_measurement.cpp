@@ -65,6 +65,12 @@ void FlowMeasurement::after_step(const Simulation& sim) {
   acc_sxy_ += s.xy;
   acc_syy_ += s.yy;
   ++acc_steps_;
+  // the weight the height control gives this step's excess (the same stress and stiffness it
+  // reads at the start of the next step: docs/model.md section 6)
+  const PressureControl& pc = sim.params().pressure;
+  const double w = pc.target * pc.response_time / pc.denominator(sim.forces().stiffness_yy + s.yy, sim.dt());
+  acc_w_ += w;
+  acc_w_excess_ += w * (s.yy / P_ - 1.0);
   if (steps_seen_ % plan_.steps_per_psi_sample == 0) psi_sample(sim);
   if (steps_seen_ % plan_.steps_per_sample == 0) force_sample(sim);
   if (steps_seen_ % plan_.steps_per_sample == 0) layer_sample(sim);
@@ -95,7 +101,10 @@ void FlowMeasurement::force_sample(const Simulation& sim) {
   sxy_.push_back(acc_sxy_ * inv / P_);
   syy_.push_back(acc_syy_ * inv / P_);
   mu_.push_back(-acc_sxy_ / acc_syy_);  // shear over normal stress, positive for gammadot > 0
+  w_.push_back(acc_w_ * inv);
+  w_excess_.push_back(acc_w_excess_ * inv);
   acc_sxx_ = acc_sxy_ = acc_syy_ = 0.0;
+  acc_w_ = acc_w_excess_ = 0.0;
   acc_steps_ = 0;
   phi_.push_back(sim.solid_fraction());
   z_.push_back(sim.coordination());
@@ -271,10 +280,15 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   nlohmann::json e = estimate(syy_, first);
   if (first + 2 > syy_.size()) return e;
   // The height control (docs/model.md section 6) integrates sigma_yy - P into ln L_y,
-  // d ln L_y / dt = (sigma_yy - P) / (P tau), so the mean of sigma_yy/P - 1 over a window T is
-  // (tau / T) [ln L_y(end) - ln L_y(start)]: it falls as 1/T, not as 1/sqrt(T), and an
-  // autocovariance sum (which tends to zero here) cannot give it. Its error is the spread of that
-  // difference, sqrt(2) sd(ln L_y) tau / T (docs/error-bars.md; exact while S dt << P tau).
+  // d ln L_y = dt (sigma_yy - P) / (P tau + S dt). With w = P tau / (P tau + S dt) the weighted
+  // excess over a window T is therefore pinned:
+  //   <w (sigma_yy/P - 1)> = (tau / T) [ln L_y(end) - ln L_y(start)],
+  // it falls as 1/T, not as 1/sqrt(T), and an autocovariance sum (which tends to zero here)
+  // cannot give it: its error is the spread of that difference, sqrt(2) sd(ln L_y) tau / T.
+  // The plain mean adds what the weighting leaves free,
+  //   <sigma_yy/P - 1> = <w (sigma_yy/P - 1)> / <w> + <z>,  z = (1 - w/<w>)(sigma_yy/P - 1),
+  // per sample; z has no such constraint (it vanishes when S is constant), so its error is the
+  // autocovariance one. The two are added in quadrature (docs/error-bars.md).
   std::vector<double> log_ly;
   for (std::size_t k = first; k < ly_.size(); ++k) log_ly.push_back(std::log(ly_[k]));
   const MeanError l = mean_error(log_ly);
@@ -282,15 +296,38 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   for (double v : log_ly) var += (v - l.mean) * (v - l.mean);
   var /= static_cast<double>(log_ly.size() - 1);
   const double span = strain_.back() - strain_[first];
-  e["stderr"] = std::sqrt(2.0 * var) * response_strain_ / span;
+  const double identity = std::sqrt(2.0 * var) * response_strain_ / span;
   // ln L_y's own independent samples: how well its spread is known
   e["n_eff"] = l.n_effective;
   e["tau_int_samples"] = l.tau_int;
-  // approximate always: where S dt is not small against P tau (stiff grains, high I) the plain
-  // mean also carries the fluctuations of the S-weighting, which this leaves out; the seeds
-  // scatter 0.95-1.7x this error over the calibration settings (docs/error-bars.md)
   e["reliable"] = false;
-  e["method"] = "height-control identity";
+  double w_mean = 0.0;
+  bool weighted = true;  // false for samples from a checkpoint that predates the weights
+  for (std::size_t k = first; k < w_.size(); ++k) {
+    weighted = weighted && std::isfinite(w_[k]) && std::isfinite(w_excess_[k]);
+    w_mean += w_[k];
+  }
+  weighted = weighted && w_.size() == syy_.size();
+  if (!weighted) {
+    // the weighting's part is unknown: the identity alone, exact while S dt << P tau; the seeds
+    // scatter 0.95-1.7x it over the calibration settings (docs/error-bars.md)
+    e["stderr"] = identity;
+    e["method"] = "height-control identity";
+    return e;
+  }
+  w_mean /= static_cast<double>(syy_.size() - first);
+  std::vector<double> z;
+  for (std::size_t k = first; k < syy_.size(); ++k) z.push_back(syy_[k] - 1.0 - w_excess_[k] / w_mean);
+  const MeanError free_part = mean_error(z);
+  const double pinned = identity / w_mean;
+  e["stderr"] = std::hypot(pinned, free_part.stderr_);
+  e["method"] = "height-control identity with the S-weighting";
+  double w_excess_mean = 0.0;
+  for (std::size_t k = first; k < w_excess_.size(); ++k) w_excess_mean += w_excess_[k];
+  e["weighted_excess"] = w_excess_mean / static_cast<double>(w_excess_.size() - first);
+  e["mean_weight"] = w_mean;
+  e["stderr_pinned"] = pinned;
+  e["stderr_weighting"] = free_part.stderr_;
   return e;
 }
 
@@ -478,6 +515,8 @@ nlohmann::json FlowMeasurement::state() const {
                  {"A", A_},
                  {"T", T_},
                  {"ly", ly_},
+                 {"w", w_},
+                 {"w_excess", w_excess_},
                  {"F_once", F_once_},
                  {"F_magnitude", F_magnitude_},
                  {"F_normal", F_normal_},
@@ -487,6 +526,7 @@ nlohmann::json FlowMeasurement::state() const {
     j["chunks"].push_back(
         {{"abs_fy", c.abs_fy.state()}, {"vy", c.vy.state()}, {"ay", c.ay.state()}, {"profile", c.profile.state()}});
   j["acc"] = {acc_sxx_, acc_sxy_, acc_syy_};
+  j["acc_w"] = {acc_w_, acc_w_excess_};
   j["acc_steps"] = acc_steps_;
   j["psi"] = psi_.state();
   j["psi_sample_step"] = psi_sample_step_;
@@ -511,6 +551,7 @@ void FlowMeasurement::restore(const nlohmann::json& j) {
   };
   F_once_ = col_or_untaken("F_once"), F_magnitude_ = col_or_untaken("F_magnitude");
   F_normal_ = col_or_untaken("F_normal"), dv_local_ = col_or_untaken("dv_local");
+  w_ = col_or_untaken("w"), w_excess_ = col_or_untaken("w_excess");
   chunks_.clear();
   for (const auto& c : j.at("chunks"))
     chunks_.push_back({FineHistogram::from_state(c.at("abs_fy")), FineHistogram::from_state(c.at("vy")),
@@ -519,6 +560,9 @@ void FlowMeasurement::restore(const nlohmann::json& j) {
   acc_sxy_ = j.at("acc")[1].get<double>();
   acc_syy_ = j.at("acc")[2].get<double>();
   acc_steps_ = j.at("acc_steps").get<std::int64_t>();
+  // without them, the sample in progress is not taken either
+  acc_w_ = j.contains("acc_w") ? j["acc_w"][0].get<double>() : std::nan("");
+  acc_w_excess_ = j.contains("acc_w") ? j["acc_w"][1].get<double>() : std::nan("");
   psi_.restore(j.at("psi"));
   psi_sample_step_ = j.at("psi_sample_step").get<std::vector<std::int64_t>>();
   wall_ = j.at("wall").get<double>();

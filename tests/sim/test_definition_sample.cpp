@@ -74,7 +74,8 @@ TEST(DefinitionSample, ARunResumedFromAnOlderCheckpointReportsThemNotMeasured) {
     before.after_step(*sim);
   }
   nlohmann::json old = before.state();
-  for (const char* k : {"F_once", "F_magnitude", "F_normal", "dv_local"}) old["series"].erase(k);
+  for (const char* k : {"F_once", "F_magnitude", "F_normal", "dv_local", "w", "w_excess"}) old["series"].erase(k);
+  old.erase("acc_w");  // the height control's weights (sigma_yy's error) came later still
   FlowMeasurement after(*sim, plan);
   after.restore(old);
   for (int k = 0; k < 10 * plan.steps_per_sample; ++k) {
@@ -91,4 +92,10 @@ TEST(DefinitionSample, ARunResumedFromAnOlderCheckpointReportsThemNotMeasured) {
   EXPECT_EQ(after.results(40)["observables"]["F_normal"]["value"],
             before.results(40)["observables"]["F_normal"]["value"]);
   EXPECT_EQ(resumed["F"], full["F"]);
+  // sigma_yy keeps its value and falls back to the error without the weighting
+  EXPECT_EQ(resumed["sigma_yy_over_P"]["value"], full["sigma_yy_over_P"]["value"]);
+  EXPECT_EQ(resumed["sigma_yy_over_P"]["method"], "height-control identity");
+  EXPECT_EQ(full["sigma_yy_over_P"]["method"], "height-control identity with the S-weighting");
+  EXPECT_EQ(after.results(41)["observables"]["sigma_yy_over_P"]["method"],
+            "height-control identity with the S-weighting");
 }

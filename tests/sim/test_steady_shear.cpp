@@ -133,3 +133,41 @@ TEST(SteadyShear, ResponseCappedInInertialTimesHoldsSigmaYYCloser) {
   fast.response_time_max = 10.0;
   EXPECT_DOUBLE_EQ(response_time(fast), 5.0);
 }
+
+// The height control's identity (docs/model.md section 6): with w = P tau / (P tau + S dt) the
+// mean over a window of w (sigma_yy/P - 1) is tau / T times the change of ln L_y across it,
+// whatever the stiffness. Stiff grains at high I (S dt comparable to P tau) make w differ from 1,
+// so a weight without S, or the plain excess, would not meet it.
+TEST(SteadyShear, TheHeightControlPinsTheWeightedExcessOfSigmaYY) {
+  ShearRunSpec s;
+  s.inertial_number = 0.5;
+  s.softness = 1e-4;
+  s.n = 300;
+  s.strain = 4.0;
+  s.threads = 1;
+  s.seed = 3;
+  const nlohmann::json r = run_shear(s);
+  const auto& e = r["observables"]["sigma_yy_over_P"];
+  ASSERT_EQ(e["method"], "height-control identity with the S-weighting");
+  const double w = e["mean_weight"].get<double>();
+  EXPECT_LT(w, 0.95);  // the stiffness term matters here: 0.94
+  EXPECT_GT(w, 0.0);
+  const auto& ly = r["series"]["L_y"];
+  const auto& strain = r["series"]["strain"];
+  const std::size_t first = r["steady_state"]["start_sample"].get<std::size_t>(), last = ly.size() - 1;
+  ASSERT_GE(first, 1u);
+  // the first sample's steps follow sample first - 1; each sample's stress acts one step later
+  const double tau_over_T = r["parameters"]["pressure_response_strain"].get<double>() /
+                            (strain[last].get<double>() - strain[first - 1].get<double>());
+  const double pinned = tau_over_T * (std::log(ly[last].get<double>()) - std::log(ly[first - 1].get<double>()));
+  const double excess = e["weighted_excess"].get<double>(), plain = e["value"].get<double>() - 1.0;
+  // the window's two end steps are counted differently on the two sides (a step's stress acts
+  // at the next step), which leaves a few percent of the pinned value at N = 300; the plain
+  // excess is off by a multiple of it
+  EXPECT_LT(std::abs(excess - pinned), 0.05 * std::abs(plain - pinned))
+      << "weighted " << excess << " pinned " << pinned << " plain " << plain;
+  // the errors: the pinned part and the weighting's free part, added in quadrature
+  EXPECT_NEAR(e["stderr"].get<double>(),
+              std::hypot(e["stderr_pinned"].get<double>(), e["stderr_weighting"].get<double>()), 1e-15);
+  EXPECT_GT(e["stderr_weighting"].get<double>(), 0.0);
+}

@@ -18,7 +18,12 @@ struct PressureControl {
   // ln(L_new / L_old) for one step dt, from the current sigma and affine stiffness S >= 0
   double log_increment(double sigma, double stiffness, double dt) const {
     const double excess = std::clamp((sigma - target) / target, -max_excess, max_excess);
-    return dt * excess * target / (target * response_time + std::max(0.0, stiffness) * dt);
+    return dt * excess * target / denominator(stiffness, dt);
+  }
+  // P tau + S dt: the increment is dt (sigma - P) over it, so the control holds the mean of
+  // sigma - P weighted by its inverse at zero, not the plain mean (docs/model.md section 6)
+  double denominator(double stiffness, double dt) const {
+    return target * response_time + std::max(0.0, stiffness) * dt;
   }
 };
 

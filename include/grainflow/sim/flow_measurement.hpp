@@ -115,6 +115,10 @@ class FlowMeasurement {
   // stress summed over every step since the last sample
   double acc_sxx_ = 0, acc_sxy_ = 0, acc_syy_ = 0;
   std::int64_t acc_steps_ = 0;
+  // the height control's weight of each step, w = P tau / (P tau + S dt), and w (sigma_yy/P - 1),
+  // summed since the last sample and kept as per-sample means (for sigma_yy's error)
+  double acc_w_ = 0, acc_w_excess_ = 0;
+  std::vector<double> w_, w_excess_;
   Autocorrelation psi_;
   std::vector<std::int64_t> psi_sample_step_;  // step of each psi sample (relative to step0)
   std::vector<double> vy_by_id_;
