@@ -4,11 +4,16 @@
 # search, contact forces, integration, pressure control and measurement, and what the scene
 # savings are worth (mu = 0 against mu = 0.5; the Verlet rebuild rule against a rebuild every
 # step, from the measured cost of one build). Medians of REPEATS repeats; the packings are cached.
-# Usage: tools/bench_matrix.sh [REPEATS=3] [OUT=results/bench_matrix.json]
+# With MODE = corners (issue 17): the paper grid's corners instead, I in {0.001, 0.9} x K in
+# {1e-5, 1e-3} at N = 10^4 and the grid's n_c = 20, beside (0.1, 1e-3), with the force-bearing
+# contacts and the listed pairs per grain, so that the cost per particle-step can be read
+# against the state point.
+# Usage: tools/bench_matrix.sh [REPEATS=3] [OUT=results/bench_matrix.json] [MODE=matrix|corners]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats=${1:-3}
 out=${2:-results/bench_matrix.json}
+mode=${3:-matrix}
 [ -x build/grainflow ] || tools/setup.sh
 work=${TMPDIR:-/tmp}/grainflow-bench
 mkdir -p "$work" "$(dirname "$out")"
@@ -16,6 +21,10 @@ mkdir -p "$work" "$(dirname "$out")"
 bench() {  # N I K threads [extra flags...]: one JSON line
   local n=$1 i=$2 k=$3 t=$4
   shift 4
+  # 0.2 strain from the isotropic packing to the sheared state; at I <= 0.01 a strain unit is
+  # 10^5 to 10^6 steps, and the contact network of slow flow is close to the packing's
+  local warm=0.2
+  awk "BEGIN { exit !($i <= 0.01) }" && warm=0.01
   local pack="$work/pack_N${n}_K${k}$(echo "$*" | tr -d ' -').json"
   local steps=$((20000000 / n))  # about 2e7 particle-steps per repeat
   [ "$steps" -gt 20000 ] && steps=20000
@@ -24,20 +33,29 @@ bench() {  # N I K threads [extra flags...]: one JSON line
       --prepared-out "$pack" --quiet "$@" >/dev/null
   fi
   build/grainflow bench --N "$n" --I "$i" --K "$k" --threads "$t" --steps "$steps" --repeats "$repeats" \
-    --warm-strain 0.2 --prepared-in "$pack" --quiet --json "$@" | tr -d '\n' >>"$work/matrix.jsonl"
+    --warm-strain "$warm" --prepared-in "$pack" --quiet --json "$@" | tr -d '\n' >>"$work/matrix.jsonl"
   printf '\t%s\n' "$*" >>"$work/matrix.jsonl"
 }
-for n in 1000 10000 100000; do
-  for point in "0.1 1e-3" "0.01 1e-4"; do
+if [ "$mode" = corners ]; then
+  for point in "0.1 1e-3" "0.001 1e-5" "0.001 1e-3" "0.9 1e-5" "0.9 1e-3"; do
     for t in 1 2; do
       # shellcheck disable=SC2086
-      bench "$n" $point "$t"
+      bench 10000 $point "$t" --nc 20
     done
   done
-done
-bench 10000 0.1 1e-3 1 --mu 0
-bench 10000 0.1 1e-3 2 --mu 0
-/usr/bin/python3 - "$work/matrix.jsonl" "$out" <<'PY'
+else
+  for n in 1000 10000 100000; do
+    for point in "0.1 1e-3" "0.01 1e-4"; do
+      for t in 1 2; do
+        # shellcheck disable=SC2086
+        bench "$n" $point "$t"
+      done
+    done
+  done
+  bench 10000 0.1 1e-3 1 --mu 0
+  bench 10000 0.1 1e-3 2 --mu 0
+fi
+/usr/bin/python3 - "$work/matrix.jsonl" "$out" "$mode" <<'PY'
 import json, statistics, sys
 rows = []
 for line in open(sys.argv[1]):
@@ -49,13 +67,23 @@ json.dump(rows, open(sys.argv[2], "w"), indent=1)
 def split(r):
     ph = [d["us_per_step"] for d in r["repeat_detail"]]
     return {k: statistics.median(p[k] for p in ph) for k in ph[0]}
-print("| N | I | K | flags | threads | particle-steps/s | us/step: neighbour | forces | integrate | pressure | measurement | builds/1000 steps |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| N | I | K | flags | threads | particle-steps/s | us/step: neighbour | forces | integrate | pressure | measurement | builds/1000 steps | contacts/grain | list pairs/grain |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     s = split(r)
     builds = statistics.median(d["list_builds"] for d in r["repeat_detail"]) / r["steps"] * 1000
     print(f"| {r['N']} | {r['I']} | {r['K']} | {r['extra'] or '-'} | {r['threads']} | {r['particle_steps_per_s']:.3g} | "
-          f"{s['neighbor']:.1f} | {s['forces']:.1f} | {s['integrate']:.1f} | {s['pressure']:.1f} | {s['measurement']:.1f} | {builds:.1f} |")
+          f"{s['neighbor']:.1f} | {s['forces']:.1f} | {s['integrate']:.1f} | {s['pressure']:.1f} | {s['measurement']:.1f} | {builds:.1f} | "
+          f"{r['contacts'] / r['N']:.2f} | {r['pairs_in_list'] / r['N']:.2f} |")
+if sys.argv[3] == "corners":
+    ref = {r["threads"]: r for r in rows if r["I"] == 0.1 and r["K"] == 0.001}
+    print()
+    for r in rows:
+        if r["threads"] in ref and r is not ref[r["threads"]]:
+            q = r["particle_steps_per_s"] / ref[r["threads"]]["particle_steps_per_s"]
+            flag = " (more than 20% slower)" if q < 0.8 else ""
+            print(f"I={r['I']} K={r['K']} {r['threads']} thread(s): {q:.2f}x the throughput of (0.1, 1e-3){flag}")
+    sys.exit(0)
 # 2-thread scaling of each configuration, and the scene savings
 print()
 key = lambda r: (r["N"], r["I"], r["K"], r["extra"])

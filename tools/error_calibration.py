@@ -170,7 +170,14 @@ def main():
     expected = sum(chi2.cdf(r["dof"] * 0.36, r["dof"]) + chi2.sf(r["dof"] * 2.56, r["dof"]) for _, _, r in cells)
     say()
     say(f"Cells outside [0.6, 1.6]: {len(outside)} of {len(cells)}; right errors would put {expected:.1f} there by "
-        f"chance (a standard deviation of 8 seeds is itself uncertain by 27%).")
+        f"chance (with m seeds a standard deviation is itself uncertain by 1/sqrt(2 (m - 1)): 27% for 8, 18% for 16).")
+    # the settings with enough seeds for a single cell to mean something
+    many = [(o, st, r) for o, st, r in cells if r["seeds"] >= 16]
+    if many:
+        out_many = [c for c in many if not 0.6 <= c[2]["ratio"] <= 1.6]
+        exp_many = sum(chi2.cdf(r["dof"] * 0.36, r["dof"]) + chi2.sf(r["dof"] * 2.56, r["dof"]) for _, _, r in many)
+        say(f"Of the {len(many)} cells of settings with at least 16 seeds, {len(out_many)} lie outside "
+            f"(chance: {exp_many:.1f}).")
     for o, st, r in outside:
         lo = chi2.cdf(r["dof"] * r["ratio"] ** 2, r["dof"])
         say(f"- {st}, {o}: {r['ratio']:.2f} (chance of a ratio this far out: {2 * min(lo, 1 - lo):.3f})")
