@@ -331,6 +331,41 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   return e;
 }
 
+void FlowMeasurement::mark_control_limits(nlohmann::json& o, std::size_t first) const {
+  if (first + 2 > strain_.size()) return;
+  // (a) a steady window shorter than kMinControlTimes response times of the height control has
+  // not sampled the control's slowest motion: in the calibration, the runs of 4 strain units
+  // at tau = 1 strain unit (I = 0.001, N = 1000; I = 0.01, N = 10^4) reported errors on dv and
+  // Psi 1.8-2.8x off the seeds' scatter while their autocovariance looked well resolved
+  // (docs/error-bars.md)
+  const double span = strain_.back() - strain_[first];
+  const bool window_ok = span >= kMinControlTimes * response_strain_;
+  // (b) phi is the grains' area over L_x L_y, and L_y is what the control moves: its
+  // correlation time is at least the control's (in samples), however short the sequence of
+  // positive autocovariances looks (its seeds scattered up to 1.66x the error otherwise)
+  const double samples_per_strain = span > 0.0 ? static_cast<double>(strain_.size() - 1 - first) / span : 0.0;
+  const double control_samples = response_strain_ * samples_per_strain;
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    nlohmann::json& e = it.value();
+    if (!e.is_object() || !e.contains("reliable")) continue;
+    if (!window_ok) {
+      e["reliable"] = false;
+      e["approximate_because"] = "the steady window is shorter than " +
+                                 std::to_string(static_cast<int>(kMinControlTimes)) +
+                                 " response times of the height control";
+    }
+  }
+  nlohmann::json& phi = o["phi"];
+  if (phi["reliable"].get<bool>() && phi["tau_int_samples"].is_number()) {
+    const double n = static_cast<double>(phi_.size() - first);
+    if (n / (2.0 * std::max(phi["tau_int_samples"].get<double>(), control_samples)) < kMinReliableSamples) {
+      phi["reliable"] = false;
+      phi["approximate_because"] =
+          "fewer than 20 independent samples when counted with the height control's response time";
+    }
+  }
+}
+
 nlohmann::json FlowMeasurement::results(std::size_t first) const {
   nlohmann::json out;
   nlohmann::json& o = out["observables"];
@@ -424,6 +459,7 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
                  {"n_eff", gb.n_effective},
                  {"tau_int_samples", gb.tau_int},
                  {"reliable", group_psi.size() >= 4 && gb.reliable}};
+  mark_control_limits(o, first);
   std::vector<double> lag(psi.size());
   for (std::size_t k = 0; k < psi.size(); ++k) lag[k] = static_cast<double>(k) * dt_psi;
   nlohmann::json sens;

@@ -49,6 +49,9 @@ inline constexpr double kMaxStressVariation = 0.05;
 // ... and by more than this many of its standard errors is a failed momentum balance
 inline constexpr double kStressVariationZ = 4.0;
 inline constexpr std::size_t kLayerBins = 10;  // layers of y/Ly for the stress balance
+// a steady window shorter than this many response times of the height control gives errors
+// that are marked approximate (docs/error-bars.md)
+inline constexpr double kMinControlTimes = 5.0;
 
 // The verdict from the profile's slope and deviation and the layers' sigma_xy (means and
 // standard errors): {"homogeneous", "reasons", the numbers and the thresholds}.
@@ -91,6 +94,8 @@ class FlowMeasurement {
 
  private:
   nlohmann::json normal_stress_estimate(std::size_t first) const;
+  // errors the height control makes approximate, marked so (docs/model.md section 12)
+  void mark_control_limits(nlohmann::json& observables, std::size_t first) const;
   struct Chunk {
     FineHistogram abs_fy, vy, ay;
     VelocityProfile profile;
