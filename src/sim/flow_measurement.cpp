@@ -301,11 +301,12 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   e["n_eff"] = l.n_effective;
   e["tau_int_samples"] = l.tau_int;
   e["reliable"] = false;
-  double w_mean = 0.0;
+  double w_mean = 0.0, w_excess_mean = 0.0;
   bool weighted = true;  // false for samples from a checkpoint that predates the weights
   for (std::size_t k = first; k < w_.size(); ++k) {
     weighted = weighted && std::isfinite(w_[k]) && std::isfinite(w_excess_[k]);
     w_mean += w_[k];
+    w_excess_mean += w_excess_[k];
   }
   weighted = weighted && w_.size() == syy_.size();
   if (!weighted) {
@@ -322,8 +323,6 @@ nlohmann::json FlowMeasurement::normal_stress_estimate(std::size_t first) const 
   const double pinned = identity / w_mean;
   e["stderr"] = std::hypot(pinned, free_part.stderr_);
   e["method"] = "height-control identity with the S-weighting";
-  double w_excess_mean = 0.0;
-  for (std::size_t k = first; k < w_excess_.size(); ++k) w_excess_mean += w_excess_[k];
   e["weighted_excess"] = w_excess_mean / static_cast<double>(w_excess_.size() - first);
   e["mean_weight"] = w_mean;
   e["stderr_pinned"] = pinned;
@@ -394,13 +393,15 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   std::vector<FineHistogram> beta_groups;
   const std::size_t n_kept = chunks_.size() > c0 ? chunks_.size() - c0 : 0;
   const std::size_t n_groups = std::min<std::size_t>(8, n_kept);
+  // the group of beta's jackknife that steady chunk c (>= c0) belongs to: consecutive, even groups
+  auto group_of = [&](std::size_t c) { return (c - c0) * n_groups / n_kept; };
   for (std::size_t g = 0; g < n_groups; ++g) beta_groups.emplace_back(plan_.force_bin);
   for (std::size_t c = c0; c < chunks_.size(); ++c) {
     all.abs_fy.merge(chunks_[c].abs_fy);
     all.vy.merge(chunks_[c].vy);
     all.ay.merge(chunks_[c].ay);
     all.profile.merge(chunks_[c].profile);
-    beta_groups[(c - c0) * n_groups / n_kept].merge(chunks_[c].abs_fy);
+    beta_groups[group_of(c)].merge(chunks_[c].abs_fy);
   }
   const double delta_f = o["F"]["value"].is_null() ? 1.0 : o["F"]["value"].get<double>() * P_;
   // exponential tail of the PDF of |f_y| / delta f above one delta f
@@ -409,14 +410,12 @@ nlohmann::json FlowMeasurement::results(std::size_t first) const {
   // by its own delta f, the mean of F over the steady samples outside the left-out group
   std::vector<double> delta_f_without(n_groups, delta_f);
   for (std::size_t g = 0; g < n_groups && !o["F"]["value"].is_null(); ++g) {
-    // group g holds the chunks c with (c - c0) n_groups / n_kept == g
-    const std::size_t c_lo = c0 + (g * n_kept + n_groups - 1) / n_groups;
-    const std::size_t c_hi = c0 + ((g + 1) * n_kept + n_groups - 1) / n_groups;
-    const std::size_t s_lo = c_lo * plan_.samples_per_chunk, s_hi = c_hi * plan_.samples_per_chunk;
     double sum = 0.0;
     std::size_t n = 0;
-    for (std::size_t s = first; s < F_.size(); ++s)
-      if (s < s_lo || s >= s_hi) sum += F_[s], ++n;
+    for (std::size_t s = first; s < F_.size(); ++s) {
+      const std::size_t c = s / plan_.samples_per_chunk;
+      if (c < c0 || group_of(c) != g) sum += F_[s], ++n;
+    }
     if (n > 0) delta_f_without[g] = sum / static_cast<double>(n) * P_;
   }
   const TailEstimate jack = exponential_tail_jackknife(beta_groups, delta_f, delta_f_without, 1.0);
