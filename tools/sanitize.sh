@@ -9,7 +9,11 @@ cd "$(dirname "$0")/.."
 kind=${1:-address}
 case $kind in
   address)
-    BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
+    # -O1, the optimisation AddressSanitizer's documentation recommends: this tree compiles in
+    # about half the time of -O2 (measured per file: 13-34 s against 28-80 s on a busy core),
+    # which is most of what this step costs in CI (-g comes with GRAINFLOW_SANITIZE; without
+    # NDEBUG, Eigen checks its own assertions too)
+    BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
       tools/setup.sh
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
     # left out (they run in the ordinary suite): the long sheared runs (hard cases, steady shear,
