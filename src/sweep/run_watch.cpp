@@ -122,4 +122,33 @@ std::string RunWatch::progress_line(Clock::time_point now) {
   return line;
 }
 
+void SweepProgress::observe(std::size_t j, double fraction, double cost) {
+  Seen& s = running_[j];
+  s.cost = cost;
+  s.now = fraction;
+  if (s.start < 0.0 && fraction > 0.0) s.start = fraction;
+}
+
+void SweepProgress::finish(std::size_t j, double cost) {
+  const auto it = running_.find(j);
+  const double start = it != running_.end() && it->second.start > 0.0 ? it->second.start : 0.0;
+  if (it != running_.end()) running_.erase(it);
+  finished_ += cost;
+  finished_here_ += (1.0 - start) * cost;
+}
+
+double SweepProgress::done() const {
+  double d = finished_;
+  for (const auto& [j, s] : running_) d += s.now * s.cost;
+  return d;
+}
+
+double SweepProgress::eta_s(double elapsed) const {
+  double here = finished_here_;
+  for (const auto& [j, s] : running_)
+    if (s.start >= 0.0) here += (s.now - s.start) * s.cost;
+  if (!(here > 0.0) || !(elapsed > 0.0)) return -1.0;
+  return elapsed * std::max(0.0, total_ - done()) / here;
+}
+
 }  // namespace grainflow

@@ -119,8 +119,9 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
   std::map<const SweepJob*, std::unique_ptr<RunWatch>> watches;
   const SweepJob* queue_base = sweep.jobs.data();
   std::vector<const SweepJob*> running;
-  double total_cost = 0.0, done_cost = 0.0;
+  double total_cost = 0.0;
   for (const SweepJob* j : queue) total_cost += j->predicted_cost;
+  SweepProgress sweep_progress(total_cost);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last_report = std::chrono::steady_clock::now();
   int free_threads = opt.threads;
@@ -166,7 +167,7 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
         std::lock_guard<std::mutex> g(m);
         free_threads += share;
         ++finished;
-        done_cost += job->predicted_cost;
+        sweep_progress.finish(static_cast<std::size_t>(job - queue_base), job->predicted_cost);
         running.erase(std::find(running.begin(), running.end(), job));
         watches.erase(job);
         rep.busy_thread_s += wall * share;
@@ -194,28 +195,27 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
           if (tty && opt.progress) std::fprintf(stderr, "\r\033[K");
           say(describe(*j) + ": " + *line);
         }
+    // each running job's fraction, every second (the first one seen is where a resumed job started)
+    for (const SweepJob* j : running) {
+      const std::size_t index = static_cast<std::size_t>(j - queue_base);
+      sweep_progress.observe(index, progress[index].load(), j->predicted_cost);
+    }
     // a live line on a terminal, a plain line every 30 s otherwise: done/total, running jobs
-    // with their progress, and an ETA from the cost model and the throughput so far
+    // with their progress, and an ETA from the cost model and this invocation's throughput
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_report).count();
     if (opt.progress && finished < queue.size() && since >= (tty ? 1.0 : 30.0)) {
       last_report = now;
-      double cost_now = done_cost;
       std::string line = "[" + std::to_string(finished) + "/" + std::to_string(queue.size()) + " done]";
       for (const SweepJob* j : running) {
         const double f = progress[static_cast<std::size_t>(j - queue_base)].load();
-        cost_now += f * j->predicted_cost;
         char buf[64];
         std::snprintf(buf, sizeof buf, " I=%g K=%g %.0f%%", j->spec.inertial_number, j->spec.softness, 100.0 * f);
         line += buf;
       }
       const double elapsed = std::chrono::duration<double>(now - t0).count();
-      char eta[64];
-      if (cost_now > 0.0)
-        std::snprintf(eta, sizeof eta, "; ETA %.0f s", elapsed * (total_cost - cost_now) / cost_now);
-      else
-        std::snprintf(eta, sizeof eta, "; ETA unknown");
-      line += eta;
+      const double eta = sweep_progress.eta_s(elapsed);
+      line += "; ETA " + (eta >= 0.0 ? human_duration(eta) : std::string("unknown"));
       if (tty)
         std::fprintf(stderr, "\r%-150s", line.c_str());
       else

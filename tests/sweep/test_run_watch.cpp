@@ -102,3 +102,25 @@ TEST(RunWatch, DurationsReadAsSecondsMinutesOrHours) {
   EXPECT_EQ(human_duration(9000), "2.5 h");
   EXPECT_EQ(human_duration(-1), "unknown");
 }
+
+// A grid resumed in pieces: a job arrives at 50% from its checkpoint. The ETA must come from the
+// progress of this invocation (0.1 of the job's cost in 10 s), not from the 0.6 done in all.
+TEST(SweepProgress, AResumedJobsEarlierProgressIsNotCountedInTheRate) {
+  SweepProgress p(2.0);          // two jobs of cost 1
+  EXPECT_LT(p.eta_s(5.0), 0.0);  // nothing seen: unknown
+  p.observe(0, 0.0, 1.0);        // started, its checkpoint not yet read
+  p.observe(0, 0.5, 1.0);        // resumed at 50%
+  EXPECT_LT(p.eta_s(5.0), 0.0);  // no progress in this invocation yet
+  p.observe(0, 0.6, 1.0);
+  EXPECT_DOUBLE_EQ(p.done(), 0.6);
+  // 1.4 of cost left at 0.1 per 10 s (the formula before, elapsed * left / done, gave 23 s)
+  EXPECT_NEAR(p.eta_s(10.0), 140.0, 1e-9);
+  // it completes: 0.5 of its cost was done here, in 20 s; the second job is 1 of cost left
+  p.finish(0, 1.0);
+  EXPECT_DOUBLE_EQ(p.done(), 1.0);
+  EXPECT_NEAR(p.eta_s(20.0), 40.0, 1e-9);
+  // a fresh job counts from its first fraction seen
+  p.observe(1, 0.25, 1.0);
+  p.observe(1, 0.5, 1.0);
+  EXPECT_NEAR(p.eta_s(30.0), 30.0 * 0.5 / 0.75, 1e-9);
+}

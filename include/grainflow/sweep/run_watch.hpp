@@ -5,6 +5,8 @@
 // when asked: a progress line with an ETA. It only reads the run's RunCounters (shear_run.hpp),
 // from another thread; no physics here.
 #include <chrono>
+#include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -54,6 +56,32 @@ class RunWatch {
   std::optional<Clock::time_point> t_seen_;
   double done_seen_ = 0.0;
   Clock::time_point t_start_ = Clock::now();
+};
+
+// The whole sweep's progress and ETA, in units of predicted cost. The rate is that of this
+// invocation alone: a job resumed from its checkpoint arrives with part of its cost done
+// before, and counting that part as done in the present elapsed time made the ETA of a
+// resumed multi-hour grid read a minute, growing by the minute.
+class SweepProgress {
+ public:
+  explicit SweepProgress(double total_cost) : total_(total_cost) {}
+  // job `j` of predicted cost `cost` is `fraction` done; the first fraction above 0 seen for a
+  // job is where it started in this invocation
+  void observe(std::size_t j, double fraction, double cost);
+  // job `j` has ended (completed, failed or stopped)
+  void finish(std::size_t j, double cost);
+  // predicted cost done, counting what earlier invocations did
+  double done() const;
+  // seconds left at this invocation's rate after `elapsed` seconds of it; < 0 while unknown
+  double eta_s(double elapsed) const;
+
+ private:
+  struct Seen {
+    double start = -1.0, now = 0.0, cost = 0.0;  // start < 0: nothing seen yet
+  };
+  double total_;
+  double finished_ = 0.0, finished_here_ = 0.0;  // cost of ended jobs; of that, done in this invocation
+  std::map<std::size_t, Seen> running_;
 };
 
 }  // namespace grainflow
