@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "grainflow/core/input_error.hpp"
@@ -80,4 +81,13 @@ TEST(SweepSpec, ShippedSweepsAreValid) {
   }
   EXPECT_EQ(load_sweep(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/paper.json").jobs.size(), 30u);
   EXPECT_GE(load_sweep(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/smoke.json").jobs.size(), 4u);
+  // and every study's specification (a name with a '.' in it, for one, is refused)
+  std::size_t studies = 0;
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(GRAINFLOW_SOURCE_DIR) + "/sweeps/reproduction")) {
+    if (f.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(EXPECT_FALSE(load_sweep(f.path().string()).jobs.empty())) << f.path();
+    ++studies;
+  }
+  EXPECT_GE(studies, 12u);
 }
