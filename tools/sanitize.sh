@@ -19,11 +19,11 @@ case $kind in
     # left out (they run in the ordinary suite): the long sheared runs (hard cases, steady shear,
     # thread determinism, run lengths), which run the same kernels as the short runs kept here,
     # 5x slower under ASan; the CLI tests that stop and resume whole processes (signals and
-    # clones, not memory); install.consumer, which links a plain (uninstrumented) project
-    # against the instrumented engine and cannot link without the sanitizer runtime. This keeps
-    # CI near 15 minutes.
+    # clones, not memory) or time progress lines (51 s under ASan on a busy machine);
+    # install.consumer, which links a plain (uninstrumented) project against the instrumented
+    # engine and cannot link without the sanitizer runtime. This keeps CI near 15 minutes.
     ctest --test-dir build-asan -j2 --output-on-failure \
-      -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume)|install\.consumer"
+      -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume|run_progress)|install\.consumer"
     ;;
   thread)
     for p in clang libomp-dev; do
