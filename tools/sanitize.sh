@@ -13,7 +13,9 @@ case $kind in
     # about half the time of -O2 (measured per file: 13-34 s against 28-80 s on a busy core),
     # which is most of what this step costs in CI (-g comes with GRAINFLOW_SANITIZE; without
     # NDEBUG, Eigen checks its own assertions too)
-    BUILD_DIR=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
+    # only what the tests run: the suite and the command line
+    BUILD_DIR=build-asan BUILD_TARGET="grainflow_tests grainflow" \
+      CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DGRAINFLOW_NATIVE=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_SANITIZE=address,undefined" \
       tools/setup.sh
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
     # left out (they run in the ordinary suite): the long sheared runs (hard cases, steady shear,
