@@ -23,7 +23,8 @@ case $kind in
     # 5x slower under ASan; the CLI tests that stop and resume whole processes (signals and
     # clones, not memory) or time progress lines (51 s under ASan on a busy machine);
     # install.consumer, which links a plain (uninstrumented) project against the instrumented
-    # engine and cannot link without the sanitizer runtime. This keeps CI near 15 minutes.
+    # engine and cannot link without the sanitizer runtime. CI took 25 to 28 minutes with this
+    # step at -O2 over the whole tree; -O1 and the two targets are meant to bring it near 15.
     ctest --test-dir build-asan -j2 --output-on-failure \
       -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume|run_progress)|install\.consumer"
     ;;
