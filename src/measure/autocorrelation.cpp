@@ -19,13 +19,36 @@ void Autocorrelation::add(const std::vector<double>& v) {
       groups_.push_back({std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)});
     active_.push_back({samples_, v});
   }
-  for (const Origin& o : active_) {
-    const std::size_t lag = samples_ - o.sample;
-    double s = 0.0;
-    for (std::size_t i = 0; i < n_; ++i) s += o.v[i] * v[i];
+  // Each open origin's dot product with this sample, four origins a pass over the grains. Each
+  // sum keeps its own order over the grains, so the bits are those of one origin at a time; but
+  // four chains of adds now overlap, where one chain of n dependent adds an origin waited on
+  // the add's latency (at (0.9, 1e-3) that was 111-119 us a step: docs/performance.md).
+  const double* w = v.data();
+  auto accumulate = [&](const Origin& o, double s) {
     Group& grp = groups_[o.sample / origin_every_ / group_size_];
-    grp.c[lag] += s;
-    grp.count[lag] += 1.0;
+    grp.c[samples_ - o.sample] += s;
+    grp.count[samples_ - o.sample] += 1.0;
+  };
+  auto it = active_.begin();
+  for (; active_.end() - it >= 4; it += 4) {
+    const double *a0 = it[0].v.data(), *a1 = it[1].v.data(), *a2 = it[2].v.data(), *a3 = it[3].v.data();
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      s0 += a0[i] * w[i];
+      s1 += a1[i] * w[i];
+      s2 += a2[i] * w[i];
+      s3 += a3[i] * w[i];
+    }
+    accumulate(it[0], s0);
+    accumulate(it[1], s1);
+    accumulate(it[2], s2);
+    accumulate(it[3], s3);
+  }
+  for (; it != active_.end(); ++it) {
+    const double* a = it->v.data();
+    double s = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) s += a[i] * w[i];
+    accumulate(*it, s);
   }
   while (!active_.empty() && samples_ - active_.front().sample >= max_lag_) active_.pop_front();
   ++samples_;

@@ -64,3 +64,32 @@ TEST(PersistenceTime, PureExponentialLosesOnlyTheCutTail) {
   const PersistenceTime pt = persistence_time(psi, dt, 5.0);
   EXPECT_NEAR(pt.psi_time, 1.0 - std::exp(-5.0 * pt.psi_time), 1e-4);
 }
+
+// The dot products run several origins a pass over the grains; each must keep the order of a
+// plain sum over the grains, bit for bit, whatever the number of open origins (up to 7 here:
+// one block of four and three left over).
+TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATime) {
+  const std::size_t grains = 1001, max_lag = 12, every = 2;
+  Random rng(5);
+  std::vector<std::vector<double>> series(60, std::vector<double>(grains));
+  for (auto& s : series)
+    for (auto& x : s) x = gaussian(rng);
+  Autocorrelation ac(grains, max_lag, every, 1000);  // one group: its sums are the ones below
+  for (const auto& s : series) ac.add(s);
+  // the reference: each origin t0 (every `every` samples) at each lag up to max_lag, the plain
+  // sum over the grains in order, added in the order add() meets them (time, then origin)
+  std::vector<double> c(max_lag + 1, 0.0), count(max_lag + 1, 0.0);
+  for (std::size_t t = 0; t < series.size(); ++t)
+    for (std::size_t t0 = 0; t0 <= t; t0 += every) {
+      const std::size_t lag = t - t0;
+      if (lag > max_lag) continue;
+      double s = 0.0;
+      for (std::size_t i = 0; i < grains; ++i) s += series[t0][i] * series[t][i];
+      c[lag] += s;
+      count[lag] += 1.0;
+    }
+  const std::vector<double> psi = ac.psi(0, ac.groups());
+  ASSERT_EQ(psi.size(), max_lag + 1);
+  const double c0 = c[0] / count[0];
+  for (std::size_t l = 0; l <= max_lag; ++l) EXPECT_EQ(psi[l], c[l] / count[l] / c0) << l;
+}
