@@ -36,7 +36,9 @@ endif()
 # path, in the pair loop (2% at N = 10^4)
 add_compile_options(-fno-math-errno)
 if(GRAINFLOW_SANITIZE)
-  add_compile_options(-fsanitize=${GRAINFLOW_SANITIZE} -fno-omit-frame-pointer -g)
+  # -g1: line tables only, all a sanitizer's stack trace prints (file and line); full -g made
+  # each file compile 1.3x to 1.6x slower (variable tracking), the larger part of CI's time
+  add_compile_options(-fsanitize=${GRAINFLOW_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${GRAINFLOW_SANITIZE})
 endif()
 
@@ -79,6 +81,11 @@ target_link_libraries(grainflow PRIVATE grainflow_engine CLI11::CLI11 grainflow_
 # where `reproduce` finds sweeps/, tools/figures.py and results/reference/: the source tree, or
 # once installed (and the source tree gone) <prefix>/share/grainflow beside the binary
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(GRAINFLOW_SANITIZE)
+  # checked, not timed: the front end's run time is the engine's, and without optimisation its
+  # CLI11-heavy files compile 1.5x faster (most of CI's sanitizer build); the engine keeps its -O1
+  target_compile_options(grainflow PRIVATE -O0)
+endif()
 if(GRAINFLOW_PCH)
   target_precompile_headers(grainflow PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <vector> <string>)
 endif()

@@ -99,6 +99,20 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
     for (std::size_t i = 0; i < n; ++i) cell_members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
 
+  // the partners j > i in reach of particle i among the members of cells [lo, hi] (adjacent
+  // cells of one row), appended to out; a branch-free compaction (the tests are random: a
+  // branch on them mispredicted)
+  auto scan_cells = [&](std::size_t i, std::size_t lo, std::size_t hi, std::vector<std::uint32_t>& out) {
+    std::size_t at = out.size();
+    out.resize(at + (cell_start[hi + 1] - cell_start[lo]));
+    for (std::uint32_t m = cell_start[lo]; m < cell_start[hi + 1]; ++m) {
+      const std::uint32_t j = cell_members[m];
+      out[at] = j;
+      at +=
+          static_cast<std::size_t>(static_cast<unsigned>(j > i) & static_cast<unsigned>(in_reach(p, box, i, j, skin)));
+    }
+    out.resize(at);
+  };
   // the partners j > i in reach of particle i, appended to out: i scans 3 rows of bins; a row
   // across the y boundary is offset by the shift
   auto scan_partners = [&](std::size_t i, std::vector<std::uint32_t>& out) {
@@ -114,21 +128,21 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
         x_offset = -box.shift();
       }
       const double xc = p.x[i] + x_offset;
-      const int c_lo = static_cast<int>(std::floor((xc - reach) / wx));
-      const int c_hi = static_cast<int>(std::floor((xc + reach) / wx));
-      for (int c = c_lo; c <= c_hi; ++c) {
-        const int col = ((c % nx) + nx) % nx;
-        const std::size_t cell = static_cast<std::size_t>(row * nx + col);
-        // branch-free compaction (the tests are random: a branch on them mispredicted)
-        std::size_t at = out.size();
-        out.resize(at + (cell_start[cell + 1] - cell_start[cell]));
-        for (std::uint32_t m = cell_start[cell]; m < cell_start[cell + 1]; ++m) {
-          const std::uint32_t j = cell_members[m];
-          out[at] = j;
-          at += static_cast<std::size_t>(static_cast<unsigned>(j > i) &
-                                         static_cast<unsigned>(in_reach(p, box, i, j, skin)));
-        }
-        out.resize(at);
+      int c_lo = static_cast<int>(std::floor((xc - reach) / wx));
+      int c_hi = static_cast<int>(std::floor((xc + reach) / wx));
+      // columns c_lo..c_hi (at most 3 <= nx: bins are a reach wide) are one run of adjacent
+      // cells, or two where they wrap in x; a run's members are contiguous in cell_members, so
+      // each run is one loop (a loop a cell, of about two grains each, made the list build
+      // 1.5x as slow: docs/performance.md)
+      const int wraps = (c_lo >= 0 ? c_lo / nx : -((nx - 1 - c_lo) / nx));  // floor(c_lo / nx)
+      c_lo -= wraps * nx;
+      c_hi -= wraps * nx;
+      const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(nx);
+      if (c_hi < nx) {
+        scan_cells(i, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(c_hi), out);
+      } else {
+        scan_cells(i, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(nx - 1), out);
+        scan_cells(i, first, first + static_cast<std::size_t>(c_hi - nx), out);
       }
     }
   };
