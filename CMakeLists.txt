@@ -37,7 +37,7 @@ endif()
 add_compile_options(-fno-math-errno)
 if(GRAINFLOW_SANITIZE)
   # -g1: line tables only, all a sanitizer's stack trace prints (file and line); full -g made
-  # each file compile 1.3x to 1.6x slower (variable tracking), the larger part of CI's time
+  # each file compile 1.3x to 1.6x slower (much of it variable tracking)
   add_compile_options(-fsanitize=${GRAINFLOW_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${GRAINFLOW_SANITIZE})
 endif()
@@ -83,7 +83,7 @@ target_link_libraries(grainflow PRIVATE grainflow_engine CLI11::CLI11 grainflow_
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(GRAINFLOW_SANITIZE)
   # checked, not timed: the front end's run time is the engine's, and without optimisation its
-  # CLI11-heavy files compile 1.5x faster (most of CI's sanitizer build); the engine keeps its -O1
+  # files compile 1.35x to 1.55x faster (measured on one CLI and one test file); the engine keeps -O1
   target_compile_options(grainflow PRIVATE -O0)
 endif()
 if(GRAINFLOW_PCH)

@@ -11,7 +11,7 @@ case $kind in
   address)
     # -O1, the optimisation AddressSanitizer's documentation recommends: this tree compiles in
     # about half the time of -O2 (measured per file: 13-34 s against 28-80 s on a busy core),
-    # which is most of what this step costs in CI (-g comes with GRAINFLOW_SANITIZE; without
+    # which is most of what this step costs in CI (-g1 comes with GRAINFLOW_SANITIZE; without
     # NDEBUG, Eigen checks its own assertions too)
     # only what the tests run: the suite and the command line
     BUILD_DIR=build-asan BUILD_TARGET="grainflow_tests grainflow" \
