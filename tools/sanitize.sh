@@ -24,7 +24,8 @@ case $kind in
     # clones, not memory) or time progress lines (51 s under ASan on a busy machine);
     # install.consumer, which links a plain (uninstrumented) project against the instrumented
     # engine and cannot link without the sanitizer runtime. CI took 25 to 28 minutes with this
-    # step at -O2 over the whole tree, and 19.5 minutes (1169 s) with -O1 and the two targets.
+    # step at -O2 over the whole tree, 19.5 minutes (1169 s) with -O1 and the two targets, and
+    # 16 minutes (958 s) with -g1 and the front end and suite at -O0 (CMakeLists.txt).
     ctest --test-dir build-asan -j2 --output-on-failure \
       -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume|run_progress)|install\.consumer"
     ;;
