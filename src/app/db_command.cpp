@@ -145,7 +145,9 @@ int db_export_csv(const DbFlags& f) {
 // A against B, point by point and law by law; exit 0 if they agree within errors, 1 if not
 int db_compare(const DbFlags& f) {
   if (!(f.compare.z_limit > 0.0)) throw InputError("--z", "must be > 0");
-  if (!(f.compare.rms_limit > 0.0)) throw InputError("--rms", "must be > 0");
+  if (!(f.compare.rms_limit >= 0.0)) throw InputError("--rms", "must be >= 0 (0: the bound of --rms-false-alarm)");
+  if (!(f.compare.rms_false_alarm > 0.0 && f.compare.rms_false_alarm < 1.0))
+    throw InputError("--rms-false-alarm", "must be in (0, 1)");
   const nlohmann::json a = read_existing_database(f.db, "A", RecordParts::fit),
                        b = read_existing_database(f.other, "B", RecordParts::fit);
   if (!f.out.empty()) require_writable(f.out, "--json");
@@ -192,7 +194,13 @@ std::vector<Command> add_db_commands(CLI::App& app) {
   compare->add_option("A", f->db, "database, e.g. the committed reference results/reference/quick.json")->required();
   compare->add_option("B", f->other, "database, e.g. your own results/quick.gfdb")->required();
   compare->add_option("--z", f->compare.z_limit, "a point's observable differs beyond this |z|")->capture_default_str();
-  compare->add_option("--rms", f->compare.rms_limit, "an observable differs when its rms z exceeds this")
+  compare->add_option("--rms", f->compare.rms_limit,
+                      "an observable differs when its rms z exceeds this fixed bound, >= 0 (0: the bound of "
+                      "--rms-false-alarm for its number of points)")
+      ->capture_default_str();
+  compare->add_option("--rms-false-alarm", f->compare.rms_false_alarm,
+                      "an observable differs when its rms z over n points exceeds what n right z's exceed with this "
+                      "probability, in (0, 1)")
       ->capture_default_str();
   compare->add_option("--json", f->out, "also write the comparison as JSON");
   CLI::App* migrate =

@@ -7,6 +7,7 @@
 #include <set>
 #include <utility>
 
+#include "grainflow/fit/chi_square.hpp"
 #include "grainflow/fit/paper_laws.hpp"
 
 namespace grainflow {
@@ -84,7 +85,10 @@ std::string point_name(const PointKey& k) {
 nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& b, const CompareOptions& opt) {
   std::map<std::string, std::set<std::string>> set_a, set_b;
   const auto pa = points_of(a, set_a), pb = points_of(b, set_b);
-  nlohmann::json out = {{"schema", "grainflow.compare/1"}, {"z_limit", opt.z_limit}, {"rms_limit", opt.rms_limit}};
+  nlohmann::json out = {{"schema", "grainflow.compare/1"},
+                          {"z_limit", opt.z_limit},
+                          {"rms_limit", opt.rms_limit > 0.0 ? nlohmann::json(opt.rms_limit) : nlohmann::json(nullptr)},
+                          {"rms_false_alarm", opt.rms_false_alarm}};
   std::vector<PointKey> common;
   nlohmann::json only_a = nlohmann::json::array(), only_b = nlohmann::json::array();
   for (const auto& [k, p] : pa)
@@ -153,15 +157,17 @@ nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& 
     }
     if (n == 0) continue;
     const double rms = std::sqrt(sum2 / n);
+    const double limit = opt.rms_limit > 0.0 ? opt.rms_limit : rms_z_bound(opt.rms_false_alarm, n);
     obs[o] = {{"rms_z", rms},
+              {"rms_limit", limit},
               {"max_abs_z", std::abs(worst)},
               {"z_at_max", worst},
               {"at", {{"I", at.first}, {"K", at.second}}},
               {"n", n}};
-    if (rms > opt.rms_limit) {
+    if (rms > limit) {
       agree = false;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%s: rms z %.2f over %d points", o, rms, n);
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%s: rms z %.2f over %d points (bound %.2f)", o, rms, n, limit);
       reasons.push_back(buf);
     }
   }
@@ -255,7 +261,8 @@ std::string compare_report(const nlohmann::json& c, const std::string& name_a, c
     s += " in B\n";
   }
   s += "\nz = (B - A) / hypot(stderr_A, stderr_B) per state point (rms about 1 if nothing moved)\n";
-  std::snprintf(buf, sizeof buf, "%-14s %7s %9s  %-18s %s\n", "observable", "rms z", "max |z|", "at", "points");
+  std::snprintf(buf, sizeof buf, "%-14s %7s %7s %9s  %-18s %s\n", "observable", "rms z", "bound", "max |z|", "at",
+                "points");
   s += buf;
   for (auto it = c["observables"].begin(); it != c["observables"].end(); ++it) {
     const auto& o = it.value();
@@ -264,8 +271,8 @@ std::string compare_report(const nlohmann::json& c, const std::string& name_a, c
       std::snprintf(at, sizeof at, "I=%g K=%g", o["at"]["I"].get<double>(), o["at"]["K"].get<double>());
     else
       std::snprintf(at, sizeof at, "-");
-    std::snprintf(buf, sizeof buf, "%-14s %7.2f %9.2f  %-18s %d\n", it.key().c_str(), o["rms_z"].get<double>(),
-                  o["max_abs_z"].get<double>(), at, o["n"].get<int>());
+    std::snprintf(buf, sizeof buf, "%-14s %7.2f %7.2f %9.2f  %-18s %d\n", it.key().c_str(), o["rms_z"].get<double>(),
+                  o["rms_limit"].get<double>(), o["max_abs_z"].get<double>(), at, o["n"].get<int>());
     s += buf;
   }
   if (c.contains("by_point") && !c["by_point"].empty()) {

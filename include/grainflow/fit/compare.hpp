@@ -2,7 +2,9 @@
 // Two results databases of one grid against each other (`grainflow db compare A B`, and the end
 // of `grainflow reproduce` against the committed reference). For every state point (I, K) both
 // hold completed, and each observable, z = (b - a) / hypot(stderr_a, stderr_b); per observable
-// the rms and largest |z| (an rms of about 1 when the error bars are right and nothing moved);
+// the rms and largest |z| (an rms of about 1 when the error bars are right and nothing moved;
+// it "differs" beyond the rms that n right z's exceed with probability rms_false_alarm, or a
+// fixed rms_limit: docs/error-bars.md section 8 measured the false alarms of each);
 // the paper's laws fitted to each, parameter by parameter, with whether their 95% intervals
 // overlap; and a verdict. Several seeds of one point are averaged first (their standard errors
 // combined as for a mean). No physics here: it reads database JSON.
@@ -12,8 +14,12 @@
 namespace grainflow {
 
 struct CompareOptions {
-  double z_limit = 5.0;    // a point's observable "differs" beyond this |z|
-  double rms_limit = 2.0;  // an observable "differs" when its rms z over the points exceeds this
+  double z_limit = 5.0;  // a point's observable "differs" beyond this |z|
+  // an observable "differs" when its rms z over its n points exceeds rms_limit if that is set
+  // (> 0), else the bound that n right z's exceed with probability rms_false_alarm (2.15 at
+  // n = 4, 1.41 at 30; a fixed 2 called 36% of single-point comparisons of two seeds different)
+  double rms_limit = 0.0;
+  double rms_false_alarm = 1e-3;
   int bootstrap = 0;       // resamples of each fit (0: covariance intervals only)
 };
 
