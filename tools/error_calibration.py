@@ -19,6 +19,7 @@ import collections
 import json
 import math
 import os
+import random
 import subprocess
 import sys
 import tempfile
@@ -107,6 +108,106 @@ def coverage(grainflow, db):
     return out
 
 
+BAR = (0.75, 1.33)  # issue 34: every cell that no record calls approximate lies within this
+BAR_OBSERVABLES = ["F", "dv_over_gd", "A", "phi", "mu_eff"]
+
+
+def chance_outside(dof, lo, hi):
+    """the probability that right errors give a ratio outside [lo, hi] with dof degrees of freedom
+    ((m - 1) ratio^2 is chi^2 with m - 1 degrees of freedom for Gaussian values)"""
+    return chi2.cdf(dof * lo * lo, dof) + chi2.sf(dof * hi * hi, dof)
+
+
+def bar_check(per_setting, say):
+    """the cells with 16 seeds or more that no record calls approximate, against BAR"""
+    cells = [(row["setting"], o, row["ratios"][o]) for row in per_setting for o in BAR_OBSERVABLES
+             if o in row["ratios"] and row["ratios"][o]["seeds"] >= 16 and not row["ratios"][o]["flagged"]]
+    if not cells:
+        return
+    out = [(st, o, r) for st, o, r in cells if not BAR[0] <= r["ratio"] <= BAR[1]]
+    expected = sum(chance_outside(r["dof"], *BAR) for _, _, r in cells)
+    say()
+    say(f"**The bar [{BAR[0]}, {BAR[1]}]** ({', '.join(BAR_OBSERVABLES)}; settings of 16 seeds or more; cells that no "
+        f"record calls approximate): {len(cells) - len(out)} of {len(cells)} inside; right errors would leave "
+        f"{expected:.1f} outside by chance ({100 * chance_outside(15, *BAR):.0f}% of cells with 16 seeds, "
+        f"{100 * chance_outside(47, *BAR):.1f}% with 48).")
+    for st, o, r in out:
+        lo = chi2.cdf(r["dof"] * r["ratio"] ** 2, r["dof"])
+        say(f"- outside: {st}, {o}: {r['ratio']:.2f} with {r['seeds']} seeds (chance of a ratio this far out: "
+            f"{2 * min(lo, 1 - lo):.3f})")
+
+
+COMPARE_OBSERVABLES = ["F", "dv_over_gd", "A", "Psi_gd", "mu_eff", "phi"]  # fit/compare.cpp's, but da (= A / I^2)
+
+
+def seed_pair_z(recs):
+    """db compare's z between two seeds of one setting, for disjoint pairs of seeds"""
+    recs = sorted(recs, key=lambda r: r["parameters"]["seed"])
+    out = []
+    for a, b in zip(recs[0::2], recs[1::2]):
+        zs = {}
+        for o in COMPARE_OBSERVABLES:
+            ea, eb = a["result"]["observables"].get(o, {}), b["result"]["observables"].get(o, {})
+            if None in (ea.get("value"), eb.get("value"), ea.get("stderr"), eb.get("stderr")):
+                continue
+            se = math.hypot(ea["stderr"], eb["stderr"])
+            if se > 0:
+                zs[o] = (eb["value"] - ea["value"]) / se
+        out.append(zs)
+    return out
+
+
+def rms_limit(n, alpha=1e-3):
+    """fit/compare.cpp's default rms bound: the rms of n right z's exceeds it with probability alpha"""
+    return math.sqrt(chi2.isf(alpha, n) / n)
+
+
+def compare_false_alarms(pairs_z, say):
+    """How often `db compare` of two runs of one model calls them different: seed against seed at
+    one setting, singly and as grids of P points drawn from distinct settings"""
+    settings = [p for p in pairs_z if p]
+    if not settings:
+        return
+    say()
+    say("## db compare's false alarms (two seeds of one setting: nothing moved)")
+    say()
+    say("| observable | seed pairs | sd(z) | P(abs z > 3) | P(abs z > 4) | P(abs z > 5) |")
+    say("|---|---|---|---|---|---|")
+    for o in COMPARE_OBSERVABLES:
+        z = [p[o] for s in settings for p in s if o in p]
+        if not z:
+            continue
+        f = lambda t: sum(abs(v) > t for v in z) / len(z)
+        sd = math.sqrt(sum(v * v for v in z) / len(z))
+        say(f"| {o} | {len(z)} | {sd:.2f} | {f(3):.4f} | {f(4):.4f} | {f(5):.4f} |")
+    rng = random.Random(1)
+    say()
+    say("Grids of P points, each a seed pair from a different setting (20000 draws): how often a comparison "
+        "of the same model calls some observable different, by each rule.")
+    say()
+    say("| P | rms z > 2 (until 2026-12-21) | any abs z > 5 | rms z > its 0.1% bound (now) | the bound at P |")
+    say("|---|---|---|---|---|")
+    for P in (1, 4, 8, len(settings)):
+        if P > len(settings):
+            continue
+        fixed = zmax = chi = 0
+        for _ in range(20000):
+            grid = [rng.choice(s) for s in rng.sample(settings, P)]
+            f_any = c_any = z_any = False
+            for o in COMPARE_OBSERVABLES:
+                z = [p[o] for p in grid if o in p]
+                if not z:
+                    continue
+                rms = math.sqrt(sum(v * v for v in z) / len(z))
+                f_any |= rms > 2.0
+                c_any |= rms > rms_limit(len(z))
+                z_any |= max(abs(v) for v in z) > 5.0
+            fixed += f_any
+            chi += c_any
+            zmax += z_any
+        say(f"| {P} | {fixed / 20000:.4f} | {zmax / 20000:.4f} | {chi / 20000:.4f} | {rms_limit(P):.2f} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("folder")
@@ -124,6 +225,7 @@ def main():
     halves_z = []
     signed = collections.defaultdict(list)
     per_setting = []
+    pairs_z = []  # per setting: [{observable: z}] of disjoint seed pairs, for db compare's thresholds
     cov = None
     names = sorted(os.listdir(a.folder))
     for name in names:
@@ -147,6 +249,7 @@ def main():
                     pooled[o][0] += r["dof"] * r["ratio"] ** 2
                     pooled[o][1] += r["dof"]
             per_setting.append(row)
+            pairs_z.append(seed_pair_z(recs))
             for rec in recs:
                 d = rec["result"]["steady_state"]["drift"]
                 drift_runs += 1
@@ -186,6 +289,7 @@ def main():
     for o, st, r in outside:
         lo = chi2.cdf(r["dof"] * r["ratio"] ** 2, r["dof"])
         say(f"- {st}, {o}: {r['ratio']:.2f} (chance of a ratio this far out: {2 * min(lo, 1 - lo):.3f})")
+    bar_check(per_setting, say)
     say()
     say("## Pooled over all settings")
     say()
@@ -219,6 +323,7 @@ def main():
             m = sum(v) / len(v)
             say(f"| {series} | {len(v)} | {m:+.2f} | {1 / math.sqrt(len(v)):.2f} | "
                 f"{math.sqrt(sum(x * x for x in v) / len(v)):.2f} |")
+    compare_false_alarms(pairs_z, say)
     if cov:
         say()
         say("## Coverage of the fit's 95% intervals (each seed's sweep fitted alone, against all seeds pooled)")
