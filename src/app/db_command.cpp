@@ -45,8 +45,9 @@ int db_list(const DbFlags& f) {
         else
           std::printf(" %s=%.4g", o, e["value"].get<double>());
       }
-    else
-      std::printf(" error: %s", r.value("error", "").c_str());
+    if (is_completed(r) && r["result"].contains("finite_size"))  // docs/model.md section 16
+      std::printf(" cell=%s", r["result"]["finite_size"].value("verdict", "?").c_str());
+    if (!is_completed(r)) std::printf(" error: %s", r.value("error", "").c_str());
     std::printf("\n");
   }
   return 0;

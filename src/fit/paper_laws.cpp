@@ -9,6 +9,7 @@
 
 #include "grainflow/fit/least_squares.hpp"
 #include "grainflow/fit/local_exponents.hpp"
+#include "grainflow/run/finite_size.hpp"
 #include "grainflow/sweep/record_parts.hpp"
 
 namespace grainflow {
@@ -220,10 +221,10 @@ std::string inhomogeneity(const nlohmann::json& res, const nlohmann::json* diges
 
 }  // namespace
 
-nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint64_t seed) {
+nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint64_t seed, bool leave_out_small_cells) {
   std::vector<Point> pts;
   std::deque<nlohmann::json> digests;  // of records given whole (no "fit_digest"), made here
-  nlohmann::json skipped = nlohmann::json::array();
+  nlohmann::json skipped = nlohmann::json::array(), small_cells = nlohmann::json::array();
   for (const auto& r : db.at("records")) {
     const auto& p = r.at("parameters");
     if (r.value("status", "") != "completed") {
@@ -244,6 +245,14 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
     if (const std::string why = inhomogeneity(res, digest); !why.empty()) {
       skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", why}});
       continue;
+    }
+    // a cell too small for the laws at its I (docs/model.md section 16): flagged, or left out
+    if (const std::string why = too_small_reason(res); !why.empty()) {
+      small_cells.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"N", p.value("N", 0)}, {"reason", why}});
+      if (leave_out_small_cells) {
+        skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", why}});
+        continue;
+      }
     }
     pts.push_back({p["I"].get<double>(), p["K"].get<double>(), p["seed"].get<std::uint64_t>(), &res["observables"],
                    digest_pdf(*digest, "abs_fy"), digest_pdf(*digest, "vy")});
@@ -363,6 +372,8 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
   out["local_exponents"] = local;
   out["records_used"] = pts.size();
   out["records_left_out"] = skipped;
+  out["small_cells"] = small_cells;
+  out["small_cells_left_out"] = leave_out_small_cells;
   out["laws"] = laws;
   // the headline parameters, {"value", "ci95_low", "ci95_high"} or null when a law could not be fitted
   const std::vector<std::pair<const char*, const char*>> headline = {
@@ -443,6 +454,11 @@ std::string fit_table(const nlohmann::json& fit) {
       s += buf;
     }
   }
+  const auto& small = fit.value("small_cells", nlohmann::json::array());
+  if (!small.empty() && !fit.value("small_cells_left_out", false))
+    s += std::to_string(small.size()) +
+         " records fitted in cells the finite-size verdict calls too small (docs/model.md section 16): their "
+         "low-I observables are partly the cell's\n";
   return s;
 }
 

@@ -7,6 +7,7 @@
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/measure/steady_state.hpp"
+#include "grainflow/run/finite_size.hpp"
 #include "grainflow/run/run_record.hpp"
 #include "grainflow/run/run_start.hpp"
 #include "grainflow/run/shear_phase.hpp"
@@ -56,6 +57,10 @@ std::string result_warning(const nlohmann::json& record) {
     w += ";";
   }
   if (!w.empty()) w += " the paper's laws assume steady, homogeneous shear (docs/model.md \"Homogeneity\")";
+  if (const std::string small = too_small_reason(record); !small.empty()) {
+    if (!w.empty()) w += "; ";
+    w += small + ": its observables are partly the cell's (docs/model.md section 16)";
+  }
   return w;
 }
 

@@ -6,6 +6,7 @@
 
 #include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/measure/velocity_field.hpp"
+#include "grainflow/run/finite_size.hpp"
 #include "grainflow/run/observable_estimate.hpp"
 
 namespace grainflow {
@@ -104,6 +105,7 @@ void VelocityField::report(const SteadyWindow& window, nlohmann::json& record) c
       o[k] = covers(window) ? nlohmann::json{{"value", nullptr}, {"stderr", nullptr}, {"n_eff", 0}, {"reliable", false}}
                             : not_measured();
     record["velocity_field"] = {{"samples", 0}};
+    record["finite_size"] = finite_size_verdict(o, lx_, ly0_);
     return;
   }
   const Readings all = read(sum_of(steady));
@@ -161,6 +163,7 @@ void VelocityField::report(const SteadyWindow& window, nlohmann::json& record) c
        "below zero, over lags up to half the cell (at the half-width: the cell holds no whole vortex); E_k: shells of "
        "|k| of width 2 pi / max(Lx, Ly), "
        "the sheared frame's modes; long_wave_share: shell 1 over every shell but k = 0"}};
+  record["finite_size"] = finite_size_verdict(o, lx_, ly0_);
 }
 
 nlohmann::json VelocityField::state() const {

@@ -63,7 +63,7 @@ bool kept_in_fit_view(const std::vector<std::string>& where, const std::string& 
     return false;
   };
   if (where.empty()) return one_of({"status", "parameters", "error", "result", "key", "fit_digest"});
-  if (where.size() == 1 && where[0] == "result") return one_of({"observables", "steady_state", "homogeneity"});
+  if (where.size() == 1 && where[0] == "result") return one_of({"observables", "steady_state", "homogeneity", "finite_size"});
   if (where.size() == 3 && where[0] == "result" && where[1] == "observables") return one_of({"value", "stderr"});
   return true;
 }

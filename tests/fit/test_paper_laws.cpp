@@ -177,3 +177,32 @@ TEST(PaperLaws, ARecordThatIsNotHomogeneousIsLeftOutAndListed) {
   EXPECT_NE(table.find("records left out of every law (3)"), std::string::npos) << table;
   EXPECT_NE(table.find("profile slope 0.896"), std::string::npos) << table;
 }
+
+// Issue 33: a record whose cell the finite-size verdict calls too small is listed; the fit keeps
+// it unless asked to leave it out (the `fit` command's default), and then it cannot move the fit.
+TEST(PaperLaws, ACellTooSmallIsListedAndLeftOutOnlyWhenAsked) {
+  nlohmann::json db = synthetic_database(0.02, 7);
+  const nlohmann::json before = fit_paper_laws(db, 0);
+  nlohmann::json small = db["records"]["0"];
+  small["parameters"]["seed"] = 2;
+  small["result"]["observables"]["F"]["value"] = 1e3;
+  small["result"]["finite_size"] = {{"verdict", "too_small"}, {"long_wave_share", 0.6}};
+  db["records"]["small"] = small;
+  nlohmann::json undecided = db["records"]["1"];  // only too_small is acted on
+  undecided["result"]["finite_size"] = {{"verdict", "undecided"}, {"long_wave_share", 0.15}};
+  db["records"]["1"] = undecided;
+
+  const nlohmann::json kept = fit_paper_laws(db, 0);
+  ASSERT_EQ(kept["small_cells"].size(), 1u);
+  EXPECT_EQ(kept["small_cells"][0]["seed"], 2);
+  EXPECT_NE(kept["alpha"]["value"], before["alpha"]["value"]);  // F = 1000 was fitted
+  EXPECT_NE(fit_table(kept).find("1 records fitted in cells the finite-size verdict calls too small"), std::string::npos);
+
+  const nlohmann::json left = fit_paper_laws(db, 0, 1, true);
+  EXPECT_EQ(left["alpha"]["value"], before["alpha"]["value"]);
+  ASSERT_EQ(left["records_left_out"].size(), 2u);  // and the failed run
+  bool named = false;
+  for (const auto& r : left["records_left_out"])
+    named = named || r["reason"].get<std::string>().rfind("cell too small: the longest wavelengths hold 0.60", 0) == 0;
+  EXPECT_TRUE(named) << left["records_left_out"].dump();
+}

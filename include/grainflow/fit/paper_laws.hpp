@@ -14,7 +14,10 @@
 
 namespace grainflow {
 
-nlohmann::json fit_paper_laws(const nlohmann::json& database, int bootstrap_resamples = 1000, std::uint64_t seed = 1);
+// Records whose cell the finite-size verdict calls too small (run/finite_size.hpp) are listed in
+// "small_cells" and fitted, or left out with leave_out_small_cells (the `fit` command's default)
+nlohmann::json fit_paper_laws(const nlohmann::json& database, int bootstrap_resamples = 1000, std::uint64_t seed = 1,
+                              bool leave_out_small_cells = false);
 // the human-readable table of a fit_paper_laws result
 std::string fit_table(const nlohmann::json& fit);
 

@@ -1,0 +1,29 @@
+#pragma once
+// Is the cell big enough? (issue 33, docs/model.md section 16, "The finite-size verdict"): the
+// share of the fluctuation energy in the longest wavelengths the cell holds, against thresholds
+// that the size study measured, with the vortex size and C_yy's first zero over the cell beside.
+#include <nlohmann/json.hpp>
+
+namespace grainflow {
+
+// The largest long-wave share measured in a cell whose dv, F, A and Psi did not change with the
+// cell: (0.1, 1e-3) at N = 10^4 held 0.065 and 0.074 (+- 0.006), the same within errors at 4x10^4
+// grains (results/size-study/README.md); rounded up by that error.
+inline constexpr double kLongWaveShareLargeEnough = 0.08;
+// The smallest long-wave share measured in a cell whose observables still grew with it:
+// (0.01, 1e-3) at N = 10^4 held 0.288 and 0.295 (+- 0.013, 0.016) while from 10^4 to 4x10^4
+// grains F rose from 1.270 to 1.416 and dv from 3.44 to 3.76 (docs/reproduction.md); less two
+// of its errors.
+inline constexpr double kLongWaveShareTooSmall = 0.26;
+
+// {"verdict": "large_enough" | "undecided" | "too_small" | "not_measured", "long_wave_share",
+//  "long_wave_share_stderr", "ell_over_Lx", "ell_over_Ly", "ell_is_bound", "C_yy_zero_over_Lx",
+//  "thresholds", "rule"} from a record's observables (velocity_field's readings) and the cell's
+// size. The share between the thresholds is "undecided": no cell measured there yet.
+nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx, double ly);
+
+// the one-line reason a record's cell is too small for the laws, or "" (any other verdict, or
+// a record written before the verdict existed)
+std::string too_small_reason(const nlohmann::json& result);
+
+}  // namespace grainflow

@@ -1,0 +1,54 @@
+#include "grainflow/run/finite_size.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace grainflow {
+
+namespace {
+double value_of(const nlohmann::json& o, const char* key) {
+  if (!o.contains(key) || !o[key].is_object() || !o[key].contains("value") || !o[key]["value"].is_number()) return NAN;
+  return o[key]["value"].get<double>();
+}
+nlohmann::json or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx, double ly) {
+  const double share = value_of(observables, "long_wave_share");
+  const double ell = value_of(observables, "vortex_size"), zero = value_of(observables, "C_yy_first_zero");
+  const bool bound = observables.contains("vortex_size") && observables["vortex_size"].contains("bound");
+  double share_se = NAN;
+  if (observables.contains("long_wave_share") && observables["long_wave_share"].value("stderr", nlohmann::json()).is_number())
+    share_se = observables["long_wave_share"]["stderr"].get<double>();
+  const char* verdict = !std::isfinite(share)                 ? "not_measured"
+                        : share <= kLongWaveShareLargeEnough ? "large_enough"
+                        : share >= kLongWaveShareTooSmall    ? "too_small"
+                                                             : "undecided";
+  return {{"verdict", verdict},
+          {"long_wave_share", or_null(share)},
+          {"long_wave_share_stderr", or_null(share_se)},
+          {"ell_over_Lx", or_null(ell / lx)},
+          {"ell_over_Ly", or_null(ell / ly)},
+          {"ell_is_bound", bound},
+          {"C_yy_zero_over_Lx", or_null(zero / lx)},
+          {"thresholds", {{"large_enough_at_most", kLongWaveShareLargeEnough}, {"too_small_from", kLongWaveShareTooSmall}}},
+          {"rule",
+           "the long-wave share (shell 1 of E(k) over all shells but k = 0): large enough at most the largest share "
+           "measured in a converged cell, too small from the smallest measured in one whose dv and F still grew "
+           "with it, undecided between (docs/model.md section 16)"}};
+}
+
+std::string too_small_reason(const nlohmann::json& result) {
+  if (!result.contains("finite_size")) return "";
+  const nlohmann::json& f = result["finite_size"];
+  if (f.value("verdict", "") != "too_small") return "";
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "cell too small: the longest wavelengths hold %.2f of the fluctuation energy (from %.2f on, dv and F "
+                "still grew with the cell)",
+                f["long_wave_share"].get<double>(), kLongWaveShareTooSmall);
+  return buf;
+}
+
+}  // namespace grainflow

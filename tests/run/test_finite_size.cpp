@@ -1,0 +1,46 @@
+// The finite-size verdict (issue 33, docs/model.md section 16): the long-wave share against the
+// size study's thresholds, with the vortex size over the cell beside it.
+#include "grainflow/run/finite_size.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace grainflow;
+
+namespace {
+nlohmann::json readings(double share, double ell, double zero, bool bound = false) {
+  nlohmann::json o = {{"long_wave_share", {{"value", share}, {"stderr", 0.01}}},
+                      {"vortex_size", {{"value", ell}, {"stderr", 1.0}}},
+                      {"C_yy_first_zero", {{"value", zero}, {"stderr", 0.5}}}};
+  if (bound) o["vortex_size"]["bound"] = "at half the cell";
+  return o;
+}
+}  // namespace
+
+TEST(FiniteSize, TheShareAgainstTheThresholdsGivesTheVerdict) {
+  EXPECT_EQ(finite_size_verdict(readings(0.07, 40, 26), 99.2, 99.2)["verdict"], "large_enough");
+  EXPECT_EQ(finite_size_verdict(readings(kLongWaveShareLargeEnough, 40, 26), 99.2, 99.2)["verdict"], "large_enough");
+  EXPECT_EQ(finite_size_verdict(readings(0.15, 40, 26), 99.2, 99.2)["verdict"], "undecided");
+  EXPECT_EQ(finite_size_verdict(readings(kLongWaveShareTooSmall, 40, 26), 99.2, 99.2)["verdict"], "too_small");
+  EXPECT_EQ(finite_size_verdict(readings(0.65, 49.6, 20.5, true), 99.2, 99.2)["verdict"], "too_small");
+}
+
+TEST(FiniteSize, ItCarriesTheLengthsOverTheCellAndSaysWhenTheVortexSizeIsABound) {
+  const nlohmann::json v = finite_size_verdict(readings(0.29, 44.0, 17.6, true), 99.2, 49.6);
+  EXPECT_DOUBLE_EQ(v["ell_over_Lx"].get<double>(), 44.0 / 99.2);
+  EXPECT_DOUBLE_EQ(v["ell_over_Ly"].get<double>(), 44.0 / 49.6);
+  EXPECT_DOUBLE_EQ(v["C_yy_zero_over_Lx"].get<double>(), 17.6 / 99.2);
+  EXPECT_TRUE(v["ell_is_bound"].get<bool>());
+  EXPECT_DOUBLE_EQ(v["long_wave_share_stderr"].get<double>(), 0.01);
+}
+
+TEST(FiniteSize, ARecordWithoutTheFieldIsNotMeasuredAndNeverTooSmall) {
+  const nlohmann::json not_taken = {{"long_wave_share", {{"value", nullptr}, {"stderr", nullptr}}}};
+  EXPECT_EQ(finite_size_verdict(not_taken, 99.2, 99.2)["verdict"], "not_measured");
+  EXPECT_EQ(finite_size_verdict(nlohmann::json::object(), 99.2, 99.2)["verdict"], "not_measured");
+  EXPECT_EQ(too_small_reason({{"observables", nlohmann::json::object()}}), "");  // written before the verdict
+  nlohmann::json result = {{"finite_size", finite_size_verdict(readings(0.43, 47.7, 18.6), 99.2, 99.2)}};
+  EXPECT_EQ(too_small_reason(result).rfind("cell too small: the longest wavelengths hold 0.43", 0), 0u)
+      << too_small_reason(result);
+  result["finite_size"] = finite_size_verdict(readings(0.2, 47.7, 18.6), 99.2, 99.2);
+  EXPECT_EQ(too_small_reason(result), "");
+}
