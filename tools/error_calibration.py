@@ -157,9 +157,10 @@ def seed_pair_z(recs):
     return out
 
 
-def rms_limit(n, alpha=1e-3):
-    """fit/compare.cpp's default rms bound: the rms of n right z's exceeds it with probability alpha"""
-    return math.sqrt(chi2.isf(alpha, n) / n)
+def rms_limit(n, alpha=1e-3, scale=1.25):
+    """fit/compare.cpp's default rms bound: scale (errors right to about 25%) times the rms that n
+    right z's exceed with probability alpha"""
+    return scale * math.sqrt(chi2.isf(alpha, n) / n)
 
 
 def compare_false_alarms(pairs_z, say):
@@ -185,7 +186,7 @@ def compare_false_alarms(pairs_z, say):
     say("Grids of P points, each a seed pair from a different setting (20000 draws): how often a comparison "
         "of the same model calls some observable different, by each rule.")
     say()
-    say("| P | rms z > 2 (until 2026-12-21) | any abs z > 5 | rms z > its 0.1% bound (now) | the bound at P |")
+    say("| P | rms z > 2 (until 2026-12-21) | any abs z > 5 | rms z > 1.25 x its 0.1% bound (now) | the bound at P |")
     say("|---|---|---|---|---|")
     for P in (1, 4, 8, len(settings)):
         if P > len(settings):

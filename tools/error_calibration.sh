@@ -22,3 +22,5 @@ done
 # the candidates of issue 34 on the long runs at the run command's defaults (docs/error-bars.md section 8)
 /usr/bin/python3 tools/error_cause.py results/calibration/run-defaults-s40.gfdb --fixed-cut 3 --truncate 4,8,15 \
   --markdown results/calibration/cause.md
+/usr/bin/python3 tools/error_cause.py results/calibration/run-defaults-s15.gfdb --fixed-cut 3 --truncate 8 \
+  --markdown results/calibration/cause-s15.md

@@ -16,8 +16,8 @@ with one thing changed at a time, each a candidate cause:
   halves    the correlation between a seed's means over the two halves of its steady window, over
             the seeds: a per-run offset lasting longer than the run makes it positive (right
             errors and no offset: 0 +- 1/sqrt(m))
-  drift     the seeds' mean over each strain unit of the window minus their mean over the last
-            half, in its own error: a start-up remnant the window keeps
+  drift     the seeds' mean over windows of strain from the start of shear minus their mean over
+            the last half, in its own error: a start-up remnant the window keeps is one-sided
 
     tools/error_cause.py DB [DB ...] [--fixed-cut STRAIN] [--truncate T1,T2,...] [--markdown F]
 """
@@ -50,8 +50,11 @@ def mser_cut(s):
     return int(np.argmin(stat))
 
 
-def geyer(x):
-    """measure/mean_error.cpp: (mean, stderr, reliable-by-sequence)"""
+def geyer(x, min_window=0):
+    """measure/mean_error.cpp: (mean, stderr, reliable-by-sequence); with min_window > 0 the
+    candidate estimator that covers a mode of that many samples: the pairs of autocovariances are
+    summed as they come up to that lag, whatever their sign, and the monotone sequence goes on
+    from there"""
     x = np.asarray(x, dtype=float)
     n = len(x)
     mean = float(x.mean())
@@ -62,6 +65,10 @@ def geyer(x):
     integrated, previous, k, ended = -g[0], math.inf, 0, False
     while 2 * k + 1 <= n // 2:
         pair = g[2 * k] + g[2 * k + 1]
+        if 2 * k + 1 < min_window:
+            integrated += 2 * pair
+            k += 1
+            continue
         if not pair > 0:
             ended = True
             break
@@ -145,6 +152,11 @@ def analyse(recs, fixed_cut, truncations, out):
     if fixed_cut is not None:
         c = int(round(fixed_cut * spu))
         row(f"fixed cut at {fixed_cut:g} strain", [estimates(s, c) for s in all_series])
+    # the candidate fix: the window starts no earlier than 3 of the height control's response
+    # times after the start of shear (the remnant below is gone by then), nor later than MSER's
+    response = recs[0]["result"]["derived"]["pressure_response_time"] * recs[0]["result"]["derived"]["shear_rate"]
+    floor = min(int(math.ceil(3 * response * spu)), len(all_series[0]["F"]) // 2)
+    row(f"MSER, but not before 3 response times ({3 * response:g} strain)", [estimates(s, max(c, floor)) for s, c in zip(all_series, cuts)])
     for T in truncations:
         n = int(round(T * spu)) + 1
         if n >= len(all_series[0]["F"]):
@@ -163,6 +175,14 @@ def analyse(recs, fixed_cut, truncations, out):
         cells.append(f"{np.corrcoef(a, b)[0, 1]:+.2f}")
     out.append(f"halves' means correlated over the seeds (0 +- {1 / math.sqrt(m):.2f} without a per-run offset): " +
                ", ".join(f"{o} {c}" for o, c in zip(OBSERVABLES, cells)))
+    # ... and one candidate for such an offset: the cell's width L_x, fixed for the run at the end of
+    # the isotropic compression (phi L_x L_y is the grains' area, the same for every seed with
+    # quantile sizes), so that the seeds shear cells of slightly different shapes
+    lx = [1.0 / float(np.mean(s["phi"][c:] * s["L_y"][c:])) for s, c in zip(all_series, cuts)]
+    cells = [f"{o} {np.corrcoef([s[o][c:].mean() for s, c in zip(all_series, cuts)], lx)[0, 1]:+.2f}" for o in OBSERVABLES]
+    out.append("")
+    out.append(f"the cell's width L_x spreads by {np.std(lx) / np.mean(lx) * 100:.2f}% between seeds; correlated over the seeds "
+               f"with the values (0 +- {1 / math.sqrt(m):.2f} if it does not matter): " + ", ".join(cells))
     # 3. the correlations a run cannot resolve: the autocorrelation pooled over the seeds (each
     # about the seeds' common mean, so that an offset per run shows as a plateau), summed to lag W
     lags = [w for w in (1, 2, 5, 10, 20, 40, 80, 160, 320) if w < (n_min := min(len(s["F"]) - c for s, c in zip(all_series, cuts))) // 2]
@@ -179,22 +199,57 @@ def analyse(recs, fixed_cut, truncations, out):
         taus = [0.5 + np.sum(g[1:w + 1]) / g[0] for w in lags]
         rec_tau = statistics.median(r["result"]["observables"][o].get("tau_int_samples") or 0 for r in recs)
         out.append(f"| {o} | {rec_tau:.2f} | " + " | ".join(f"{t:.2f}" for t in taus) + " |")
-    # 4. the start-up remnant: the seeds' mean per strain unit against the last half's
+    # 4. the estimator against the truth of the pooled autocovariance (far less noisy than the
+    # seeds' scatter): sqrt(mean stderr^2 / var of the mean), for Geyer's sequence as the records
+    # have it and for a window that reaches the height control's response time
+    control = int(math.ceil(recs[0]["result"]["derived"]["pressure_response_time"] * recs[0]["result"]["derived"]["shear_rate"] * spu))
     out.append("")
-    out.append("seeds' mean per strain unit after the median cut, minus the last half's, in its error (a remnant drifts one way):")
+    out.append(f"reported error over the true error of each run's mean (the true one from the autocovariance pooled over the seeds, "
+               f"summed to lag {3 * control}), Geyer's sequence as in the records / a window of at least the control's "
+               f"response time ({control} samples):")
     out.append("")
-    n_total = min(len(s["F"]) for s in all_series)
-    units = int((n_total - common) // spu)
-    out.append("| unit | " + " | ".join(OBSERVABLES) + " |")
+    out.append("| run length | " + " | ".join(OBSERVABLES) + " |")
     out.append("|---|" + "---|" * len(OBSERVABLES))
-    late = n_total - (n_total - common) // 2
-    for u in range(units):
-        lo, hi = common + int(u * spu), common + int((u + 1) * spu)
-        z = []
+    n_all = min(len(s["F"]) for s in all_series)
+    for T in truncations + [None]:
+        n = n_all if T is None else int(round(T * spu)) + 1
+        if n > n_all:
+            continue
+        cut_t = [steady_cut({k: v[:n] for k, v in s.items()}) for s in all_series]
+        cells = []
         for o in OBSERVABLES:
-            d = [s[o][lo:hi].mean() - s[o][late:n_total].mean() for s in all_series]
-            z.append(f"{np.mean(d) / (np.std(d, ddof=1) / math.sqrt(m)):+.1f}")
-        out.append(f"| {u + 1} | " + " | ".join(z) + " |")
+            X = np.array([s[o][c0:n_all] for s, c0 in zip(all_series, [max(cuts)] * m)])
+            y = X - X.mean()
+            L = X.shape[1]
+            G = np.array([np.mean(y[:, :L - t] * y[:, t:]) for t in range(3 * control + 1)])
+            ratios = {0: [], control: []}
+            for s, c in zip(all_series, cut_t):
+                x = s[o][c:n]
+                k = np.arange(1, min(3 * control, len(x) - 1) + 1)
+                truth = (G[0] + 2 * np.sum((1 - k / len(x)) * G[1:len(k) + 1])) / len(x)
+                for w in ratios:
+                    ratios[w].append(geyer(x, w)[1] ** 2 / truth)
+            cells.append("/".join(f"{math.sqrt(np.mean(ratios[w])):.2f}" for w in (0, control)))
+        out.append(f"| {'whole run' if T is None else f'first {T:g}'} | " + " | ".join(cells) + " |")
+    # 5. the start-up remnant: the seeds' mean over windows of strain from the start of shear,
+    # against their mean over the last half of the run, in per cent and in its own error
+    n_total = min(len(s["F"]) for s in all_series)
+    total = (n_total - 1) / spu
+    edges = [e for e in (0, 0.5, 1, 2, 3, 5, 8, 12, 16, 20, 30, 40) if e <= total / 2] + [total / 2]
+    out.append("")
+    out.append(f"the seeds' mean over windows of strain from the start of shear, minus their mean over the last half "
+               f"({total / 2:g}-{total:g}), in per cent of it (and in its error, z): a start-up remnant is one-sided")
+    out.append("")
+    out.append("| strain | " + " | ".join(OBSERVABLES) + " |")
+    out.append("|---|" + "---|" * len(OBSERVABLES))
+    late = int(round(total / 2 * spu))
+    for a, b in zip(edges[:-1], edges[1:]):
+        cells = []
+        for o in OBSERVABLES:
+            ref = np.array([s[o][late:n_total].mean() for s in all_series])
+            d = np.array([s[o][int(round(a * spu)):int(round(b * spu))].mean() for s in all_series]) - ref
+            cells.append(f"{100 * d.mean() / abs(ref.mean()):+.2f} ({d.mean() / (d.std(ddof=1) / math.sqrt(m)):+.1f})")
+        out.append(f"| {a:g}-{b:g} | " + " | ".join(cells) + " |")
     out.append("")
 
 

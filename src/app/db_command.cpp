@@ -200,8 +200,8 @@ std::vector<Command> add_db_commands(CLI::App& app) {
                       "--rms-false-alarm for its number of points)")
       ->capture_default_str();
   compare->add_option("--rms-false-alarm", f->compare.rms_false_alarm,
-                      "an observable differs when its rms z over n points exceeds what n right z's exceed with this "
-                      "probability, in (0, 1)")
+                      "an observable differs when its rms z over n points exceeds 1.25 (errors right to 25%) times "
+                      "what n right z's exceed with this probability, in (0, 1)")
       ->capture_default_str();
   compare->add_option("--json", f->out, "also write the comparison as JSON");
   CLI::App* migrate =

@@ -88,7 +88,8 @@ nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& 
   nlohmann::json out = {{"schema", "grainflow.compare/1"},
                           {"z_limit", opt.z_limit},
                           {"rms_limit", opt.rms_limit > 0.0 ? nlohmann::json(opt.rms_limit) : nlohmann::json(nullptr)},
-                          {"rms_false_alarm", opt.rms_false_alarm}};
+                          {"rms_false_alarm", opt.rms_false_alarm},
+                          {"rms_error_scale", opt.rms_error_scale}};
   std::vector<PointKey> common;
   nlohmann::json only_a = nlohmann::json::array(), only_b = nlohmann::json::array();
   for (const auto& [k, p] : pa)
@@ -157,7 +158,8 @@ nlohmann::json compare_databases(const nlohmann::json& a, const nlohmann::json& 
     }
     if (n == 0) continue;
     const double rms = std::sqrt(sum2 / n);
-    const double limit = opt.rms_limit > 0.0 ? opt.rms_limit : rms_z_bound(opt.rms_false_alarm, n);
+    const double limit =
+        opt.rms_limit > 0.0 ? opt.rms_limit : opt.rms_error_scale * rms_z_bound(opt.rms_false_alarm, n);
     obs[o] = {{"rms_z", rms},
               {"rms_limit", limit},
               {"max_abs_z", std::abs(worst)},

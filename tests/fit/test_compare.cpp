@@ -106,35 +106,35 @@ TEST(Compare, NothingInCommonIsNoAgreement) {
   EXPECT_EQ(c["verdict"], "nothing to compare: no state point is completed in both");
 }
 
-// An rms z is judged against what n right z's exceed with probability rms_false_alarm: 1.7 at
-// each of 18 points differs (the 0.1% bound at n = 18 is 1.53), as a fixed bound of 2 would not
-// see; at one point the bound is the two-sided normal quantile, 3.29, not 2.
+// An rms z is judged against 1.25 times what n right z's exceed with probability rms_false_alarm:
+// 1.95 at each of 18 points differs (1.25 x 1.533 = 1.92), as a fixed bound of 2 would not see;
+// at one point the bound is 1.25 times the two-sided normal quantile 3.29, not 2.
 TEST(Compare, TheRmsBoundFollowsTheNumberOfPoints) {
   nlohmann::json b = reference();
   for (auto& r : b["records"]) {
     auto& o = r["result"]["observables"]["mu_eff"];
-    if (!o["value"].is_null()) o["value"] = o["value"].get<double>() + 1.7 * std::sqrt(2.0) * o["stderr"].get<double>();
+    if (!o["value"].is_null()) o["value"] = o["value"].get<double>() + 1.95 * std::sqrt(2.0) * o["stderr"].get<double>();
   }
   const nlohmann::json c = compare_databases(reference(), b);
   const auto& mu = c["observables"]["mu_eff"];
-  EXPECT_NEAR(mu["rms_z"].get<double>(), 1.7, 1e-9);
-  EXPECT_NEAR(mu["rms_limit"].get<double>(), 1.5332, 1e-3);
-  EXPECT_NE(c["verdict"].get<std::string>().find("mu_eff: rms z 1.70 over 18 points (bound 1.53)"), std::string::npos)
+  EXPECT_NEAR(mu["rms_z"].get<double>(), 1.95, 1e-9);
+  EXPECT_NEAR(mu["rms_limit"].get<double>(), 1.25 * 1.5332, 1e-3);
+  EXPECT_NE(c["verdict"].get<std::string>().find("mu_eff: rms z 1.95 over 18 points (bound 1.92)"), std::string::npos)
       << c["verdict"];
   CompareOptions fixed;
   fixed.rms_limit = 2.0;
   const nlohmann::json f = compare_databases(reference(), b, fixed);
   EXPECT_EQ(f["verdict"].get<std::string>().find("mu_eff: rms z"), std::string::npos) << f["verdict"];
 
-  // one state point: z = 2.5 is within the bound 3.29
+  // one state point: z = 3.5 is within the bound 1.25 x 3.29
   auto only = [](nlohmann::json db) {
     for (auto it = db["records"].begin(); it != db["records"].end();)
       it = (*it)["parameters"]["I"] == 0.1 && (*it)["parameters"]["K"] == 1e-3 ? std::next(it) : db["records"].erase(it);
     return db;
   };
-  const nlohmann::json one = compare_databases(only(reference()), only(moved("F", 0.1, 1e-3, 2.5 * std::sqrt(2.0))));
+  const nlohmann::json one = compare_databases(only(reference()), only(moved("F", 0.1, 1e-3, 3.5 * std::sqrt(2.0))));
   ASSERT_EQ(one["observables"]["F"]["n"].get<int>(), 1);
-  EXPECT_NEAR(one["observables"]["F"]["rms_z"].get<double>(), 2.5, 1e-9);
-  EXPECT_NEAR(one["observables"]["F"]["rms_limit"].get<double>(), 3.2905, 1e-3);
+  EXPECT_NEAR(one["observables"]["F"]["rms_z"].get<double>(), 3.5, 1e-9);
+  EXPECT_NEAR(one["observables"]["F"]["rms_limit"].get<double>(), 1.25 * 3.2905, 1e-3);
   EXPECT_EQ(one["verdict"].get<std::string>().find("F: rms z"), std::string::npos) << one["verdict"];
 }

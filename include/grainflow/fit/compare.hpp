@@ -16,10 +16,14 @@ namespace grainflow {
 struct CompareOptions {
   double z_limit = 5.0;  // a point's observable "differs" beyond this |z|
   // an observable "differs" when its rms z over its n points exceeds rms_limit if that is set
-  // (> 0), else the bound that n right z's exceed with probability rms_false_alarm (2.15 at
-  // n = 4, 1.41 at 30; a fixed 2 called 36% of single-point comparisons of two seeds different)
+  // (> 0), else rms_error_scale times the rms that n right z's exceed with probability
+  // rms_false_alarm: errors are right to about 25% (docs/error-bars.md: pooled ratios 0.8-1.25),
+  // so 1.25 x (3.29 at n = 1, 2.15 at 4, 1.43 at 28). On the calibration's seed pairs this calls
+  // 0.1-0.2% of comparisons of one model different at 1 to 28 points; a fixed 2 called 25% at 1
+  // point and 9% at 4 (docs/error-bars.md section 8)
   double rms_limit = 0.0;
   double rms_false_alarm = 1e-3;
+  double rms_error_scale = 1.25;
   int bootstrap = 0;       // resamples of each fit (0: covariance intervals only)
 };
 
