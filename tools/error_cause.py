@@ -23,13 +23,13 @@ with one thing changed at a time, each a candidate cause:
 """
 import argparse
 import collections
-import json
 import math
 import statistics
 import sys
 
 import numpy as np
 
+import error_calibration as calibration  # tools/: the grouping by setting, the settings' labels
 import gfdb  # tools/: reads both database layouts
 
 OBSERVABLES = ["F", "dv_over_gd", "A", "phi", "mu_eff"]
@@ -93,19 +93,16 @@ def ratio(values, errors):
 
 
 def settings_of(paths):
+    """completed records of every database given, grouped by every parameter but the seed"""
     groups = collections.defaultdict(list)
     for path in paths:
-        for rec in gfdb.records(path).values():
-            if rec.get("status") != "completed":
-                continue
-            p = dict(rec["parameters"])
-            p.pop("seed")
-            groups[json.dumps(p, sort_keys=True)].append(rec)
+        for key, recs in calibration.settings_of(gfdb.load(path)).items():
+            groups[key] += recs
     return groups
 
 
 def label(p):
-    return f"I={p['I']:g} K={p['K']:g} N={p['N']} strain={p['strain']:g}"
+    return f"{calibration.label(p)} strain={p['strain']:g}"
 
 
 def series_of(rec):

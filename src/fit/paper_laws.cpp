@@ -227,30 +227,33 @@ nlohmann::json fit_paper_laws(const nlohmann::json& db, int resamples, std::uint
   nlohmann::json skipped = nlohmann::json::array(), small_cells = nlohmann::json::array();
   for (const auto& r : db.at("records")) {
     const auto& p = r.at("parameters");
+    const auto entry = [&p](const std::string& reason) {
+      return nlohmann::json{{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", reason}};
+    };
     if (r.value("status", "") != "completed") {
-      skipped.push_back(
-          {{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", "run " + r.value("status", "?")}});
+      skipped.push_back(entry("run " + r.value("status", "?")));
       continue;
     }
     const auto& res = r["result"];
     // a run with no steady state (drifting halves, docs/robustness.md) measures no law
     const nlohmann::json* drift = res.contains("steady_state") ? &res["steady_state"] : nullptr;
     if (drift && drift->contains("drift") && !(*drift)["drift"].value("stationary", true)) {
-      skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", "no steady state (drift)"}});
+      skipped.push_back(entry("no steady state (drift)"));
       continue;
     }
     // nor does a flow that is not homogeneous (docs/model.md "Homogeneity")
     const nlohmann::json* digest =
         r.contains("fit_digest") ? &r["fit_digest"] : &digests.emplace_back(fit_digest_of(r));
     if (const std::string why = inhomogeneity(res, digest); !why.empty()) {
-      skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", why}});
+      skipped.push_back(entry(why));
       continue;
     }
     // a cell too small for the laws at its I (docs/model.md section 16): flagged, or left out
     if (const std::string why = too_small_reason(res); !why.empty()) {
-      small_cells.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"N", p.value("N", 0)}, {"reason", why}});
+      small_cells.push_back(entry(why));
+      small_cells.back()["N"] = p.value("N", 0);
       if (leave_out_small_cells) {
-        skipped.push_back({{"I", p["I"]}, {"K", p["K"]}, {"seed", p["seed"]}, {"reason", why}});
+        skipped.push_back(entry(why));
         continue;
       }
     }
@@ -458,7 +461,7 @@ std::string fit_table(const nlohmann::json& fit) {
   if (!small.empty() && !fit.value("small_cells_left_out", false))
     s += std::to_string(small.size()) +
          " records fitted in cells the finite-size verdict calls too small (docs/model.md section 16): their "
-         "low-I observables are partly the cell's\n";
+         "observables are partly the cell's\n";
   return s;
 }
 

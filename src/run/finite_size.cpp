@@ -4,23 +4,22 @@
 #include <cstdio>
 #include <string>
 
+#include "grainflow/run/observable_estimate.hpp"
+
 namespace grainflow {
 
 namespace {
-double value_of(const nlohmann::json& o, const char* key) {
-  if (!o.contains(key) || !o[key].is_object() || !o[key].contains("value") || !o[key]["value"].is_number()) return NAN;
-  return o[key]["value"].get<double>();
+// an estimate's "value" or "stderr", NaN where the record has none
+double field_of(const nlohmann::json& o, const char* key, const char* field = "value") {
+  if (!o.contains(key) || !o[key].is_object() || !o[key].contains(field) || !o[key][field].is_number()) return NAN;
+  return o[key][field].get<double>();
 }
-nlohmann::json or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 }  // namespace
 
 nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx, double ly) {
-  const double share = value_of(observables, "long_wave_share");
-  const double ell = value_of(observables, "vortex_size"), zero = value_of(observables, "C_yy_first_zero");
+  const double share = field_of(observables, "long_wave_share"), share_se = field_of(observables, "long_wave_share", "stderr");
+  const double ell = field_of(observables, "vortex_size"), zero = field_of(observables, "C_yy_first_zero");
   const bool bound = observables.contains("vortex_size") && observables["vortex_size"].contains("bound");
-  double share_se = NAN;
-  if (observables.contains("long_wave_share") && observables["long_wave_share"].value("stderr", nlohmann::json()).is_number())
-    share_se = observables["long_wave_share"]["stderr"].get<double>();
   const char* verdict = !std::isfinite(share)                 ? "not_measured"
                         : share <= kLongWaveShareLargeEnough ? "large_enough"
                         : share >= kLongWaveShareTooSmall    ? "too_small"

@@ -45,6 +45,15 @@ nlohmann::json synthetic_database(double rel, std::uint64_t seed, bool only_one_
   return db;
 }
 
+// a copy of record `key` under another seed, its F wildly wrong (1000): a record the fit must
+// leave out, or it moves alpha
+nlohmann::json wild_copy(const nlohmann::json& db, const char* key, int seed) {
+  nlohmann::json r = db["records"][key];
+  r["parameters"]["seed"] = seed;
+  r["result"]["observables"]["F"]["value"] = 1e3;
+  return r;
+}
+
 void expect_inside(const nlohmann::json& p, double truth, const char* name) {
   ASSERT_FALSE(p.is_null()) << name;
   EXPECT_LE(p["ci95_low"].get<double>(), truth) << name << " " << p.dump();
@@ -135,9 +144,7 @@ TEST(PaperLaws, ARunWithoutASteadyStateIsLeftOutWithItsReason) {
   nlohmann::json db = synthetic_database(0.02, 7);
   const nlohmann::json before = fit_paper_laws(db, 0);
   // a wildly wrong record, flagged as drifting: it must not move the fit
-  nlohmann::json bad = db["records"]["0"];
-  bad["parameters"]["seed"] = 2;
-  bad["result"]["observables"]["F"]["value"] = 1e3;
+  nlohmann::json bad = wild_copy(db, "0", 2);
   bad["result"]["steady_state"] = {{"drift", {{"stationary", false}}}};
   db["records"]["drifting"] = bad;
   const nlohmann::json after = fit_paper_laws(db, 0);
@@ -153,14 +160,10 @@ TEST(PaperLaws, ARunWithoutASteadyStateIsLeftOutWithItsReason) {
 TEST(PaperLaws, ARecordThatIsNotHomogeneousIsLeftOutAndListed) {
   nlohmann::json db = synthetic_database(0.02, 7);
   const nlohmann::json before = fit_paper_laws(db, 0);
-  nlohmann::json banded = db["records"]["0"];
-  banded["parameters"]["seed"] = 2;
-  banded["result"]["observables"]["F"]["value"] = 1e3;
+  nlohmann::json banded = wild_copy(db, "0", 2);
   banded["result"]["homogeneity"] = {{"homogeneous", false}, {"reasons", {"profile slope 0.893 x gammadot"}}};
   db["records"]["banded"] = banded;
-  nlohmann::json old = db["records"]["1"];
-  old["parameters"]["seed"] = 3;
-  old["result"]["observables"]["F"]["value"] = 1e3;
+  nlohmann::json old = wild_copy(db, "1", 3);
   old["result"]["velocity_profile"] = {{"slope_over_gd", 0.896}, {"max_deviation_over_gd_ly", 0.0185}};
   db["records"]["old"] = old;
   nlohmann::json fine = db["records"]["2"];  // a homogeneous old record stays in
@@ -183,9 +186,7 @@ TEST(PaperLaws, ARecordThatIsNotHomogeneousIsLeftOutAndListed) {
 TEST(PaperLaws, ACellTooSmallIsListedAndLeftOutOnlyWhenAsked) {
   nlohmann::json db = synthetic_database(0.02, 7);
   const nlohmann::json before = fit_paper_laws(db, 0);
-  nlohmann::json small = db["records"]["0"];
-  small["parameters"]["seed"] = 2;
-  small["result"]["observables"]["F"]["value"] = 1e3;
+  nlohmann::json small = wild_copy(db, "0", 2);
   small["result"]["finite_size"] = {{"verdict", "too_small"}, {"long_wave_share", 0.6}};
   db["records"]["small"] = small;
   nlohmann::json undecided = db["records"]["1"];  // only too_small is acted on
