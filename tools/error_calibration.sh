@@ -5,7 +5,7 @@
 # test's false alarms, the coverage of the fit's 95% intervals, the bar of issue 34 and db
 # compare's false alarms (docs/error-bars.md). Interrupted, it resumes: finished runs are kept.
 # About 40 minutes on 2 cores for the first seven, 2.5 hours more for the run command's
-# defaults (run-defaults-*: 48 seeds at N = 1000, 16 at 10^4; docs/error-bars.md section 8).
+# defaults (run-defaults-*: 48 seeds at N = 1000, 16-32 at 10^4; docs/error-bars.md section 8).
 #   tools/error_calibration.sh [--threads N]
 set -euo pipefail
 cd "$(dirname "$0")/.."
