@@ -64,6 +64,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "cap on the height control's response time [t_i], in (0, 1e6]; 0: none (at low I a strain "
                  "unit is a long time: docs/model.md section 6)")
       ->capture_default_str();
+  cmd.add_option("--preparation", f.preparation,
+                 "how the packing is brought to rest at P: compression (molecular dynamics; its time grows with N) "
+                 "or fire (FIRE's quench at n_c = 20; its time does not: docs/performance.md \"Large cells\")")
+      ->capture_default_str();
   cmd.add_option("--prepared-in", s.prepared_in,
                  "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
   cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");
@@ -77,6 +81,7 @@ void finish_spec(RunFlags& f) {
   f.spec.size_sampling = size_sampling_from_string(f.size_sampling, "--size-sampling");
   f.spec.grain_body = grain_body_from_string(f.grain_body, "--grain-body");
   f.spec.size_law = size_law_from_string(f.size_law, "--size-law");
+  f.spec.preparation = preparation_method_from_string(f.preparation, "--preparation");
   // a two-way choice: whether `value` is the variant, refusing anything but the two names
   auto is_variant = [](const char* flag, const std::string& value, const char* model, const char* variant) {
     if (value != model && value != variant)

@@ -42,22 +42,28 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.body = spec.grain_body;
     ps.law = spec.size_law;
     ps.aspect = spec.aspect;
+    if (spec.preparation == PreparationMethod::Fire) ps.initial_fraction = kFireInitialFraction;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
     // elastic packing takes ~1/(1-e) times longer to come to rest (an elastic frictionless one
     // took 706 t_i instead of ~30), and the sheared state forgets its packing (docs/model.md)
     SimParams prep_params = params;
     prep_params.contact.restitution = std::min(spec.restitution, kPreparationRestitution);
+    const bool fire = spec.preparation == PreparationMethod::Fire;
+    if (fire) prep_params.steps_per_collision = std::min(spec.steps_per_collision, kFireStepsPerCollision);
     sim = std::make_unique<Simulation>(prep_params, std::move(gas.grains), gas.box);
-    say("compressing " + std::to_string(spec.n) + " disks to P");
+    say((fire ? "bringing " : "compressing ") + std::to_string(spec.n) + " disks to rest at P" +
+        (fire ? " (FIRE)" : ""));
     CompressionReport rep;
     try {
       rep = compress_to_pressure(*sim, 2000.0, health_limits(spec),
-                                 spec.counters ? &spec.counters->preparation_steps : nullptr);
+                                 spec.counters ? &spec.counters->preparation_steps : nullptr, spec.preparation);
     } catch (const SimulationError& e) {
       stop_blown_up(*sim, spec, std::string("during compression: ") + e.what());
     }
-    if (prep_params.contact.restitution != params.contact.restitution) {  // hand the packing to the run's law
+    // hand the packing to the run's law and time step
+    if (prep_params.contact.restitution != params.contact.restitution ||
+        prep_params.steps_per_collision != params.steps_per_collision) {
       SavedState packed = state_from_json(state_to_json(*sim, {}), "the compressed packing");
       const double t = sim->time(), strain = sim->strain();
       const std::int64_t steps = sim->steps();
@@ -65,7 +71,8 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
       restore_history(*sim, packed);
       sim->set_time(t, steps, strain);
     }
-    prep_json = {{"source", "random sequential addition + isotropic compression"},
+    prep_json = {{"source", fire ? "random sequential addition + isotropic compression with FIRE"
+                                 : "random sequential addition + isotropic compression"},
                  {"time", rep.time},
                  {"steps", rep.steps},
                  {"solid_fraction", rep.solid_fraction},
@@ -73,8 +80,13 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
                  {"sigma_yy_over_P", rep.sigma_yy_over_P},
                  {"kinetic_energy_per_grain", rep.kinetic_energy_per_grain},
                  {"free_spin_energy_per_grain", rep.free_spin_energy_per_grain},
+                 {"rms_force_over_Pd", rep.rms_force_over_Pd},
                  {"converged", rep.converged},
                  {"restitution", prep_params.contact.restitution}};
+    if (fire) {
+      prep_json["nc"] = prep_params.steps_per_collision;
+      prep_json["fire_stops"] = rep.fire_stops;
+    }
     if (!spec.prepared_out.empty()) {
       write_file_atomically(spec.prepared_out, state_to_json(*sim, packing_key(spec)).dump(), "--prepared-out");
       say("saved packing " + spec.prepared_out);

@@ -8,6 +8,7 @@
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/random.hpp"
+#include "grainflow/integrate/fire_quench.hpp"
 
 namespace grainflow {
 
@@ -33,6 +34,14 @@ SizeSampling size_sampling_from_string(const std::string& name, const std::strin
   if (name == "quantiles") return SizeSampling::Quantiles;
   if (name == "independent") return SizeSampling::Independent;
   throw InputError(field, "must be \"quantiles\" or \"independent\" (got \"" + name + "\")");
+}
+
+const char* to_string(PreparationMethod m) { return m == PreparationMethod::Fire ? "fire" : "compression"; }
+
+PreparationMethod preparation_method_from_string(const std::string& name, const std::string& field) {
+  if (name == "compression") return PreparationMethod::Compression;
+  if (name == "fire") return PreparationMethod::Fire;
+  throw InputError(field, "must be \"compression\" or \"fire\" (got \"" + name + "\")");
 }
 
 namespace {
@@ -132,18 +141,30 @@ double free_spin_energy(const Simulation& sim) {
     if (p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.torque[i] == 0.0) e += 0.5 * p.omega[i] * p.omega[i] / p.inv_inertia[i];
   return e;
 }
+
+// sqrt(<|F_i|^2>) over the grains, from the forces of the last step
+double rms_force(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  double f2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
+  return std::sqrt(f2 / static_cast<double>(p.size()));
+}
 }  // namespace
 
 CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits,
-                                       std::atomic<std::int64_t>* steps_done) {
+                                       std::atomic<std::int64_t>* steps_done, PreparationMethod method) {
+  const bool fire = method == PreparationMethod::Fire;
   sim.set_shear_rate(0.0);
   sim.set_control(CellControl::IsotropicXY);
   PressureControl pc = sim.params().pressure;
-  pc.response_time = 10.0;  // [t_i]: the gas closes at most ~10% of its size per t_i
+  // [t_i]: the gas closes at most 1/tau of its size per t_i; FIRE takes the closing's energy
+  // out as it comes, so it can close twice as fast (10^4 grains: 24 t_i at 5, 22 at 10, 21 at 3)
+  pc.response_time = fire ? 5.0 : 10.0;
   sim.set_pressure_control(pc);
   const double target = sim.params().pressure.target;
-  const double window = 2.0;  // [t_i]
+  const double window = fire ? 1.0 : 2.0;  // [t_i]
   const auto window_steps = static_cast<std::int64_t>(std::ceil(window / sim.dt()));
+  FireQuench quench;
   CompressionReport rep;
   const double t0 = sim.time();
   const std::int64_t s0 = sim.steps();
@@ -151,6 +172,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
     double sxx = 0.0, syy = 0.0;
     for (std::int64_t k = 0; k < window_steps; ++k) {
       sim.step();
+      if (fire) quench.update(sim.particles_mut(), sim.params().threads);
       if (steps_done) steps_done->store(sim.steps() - s0, std::memory_order_relaxed);
       const Stress s = sim.stress();
       sxx += s.xx;
@@ -160,9 +182,12 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
     rep.sigma_yy_over_P = syy / static_cast<double>(window_steps) / target;
     rep.kinetic_energy_per_grain = sim.kinetic_energy() / static_cast<double>(sim.particles().size());
     rep.free_spin_energy_per_grain = free_spin_energy(sim) / static_cast<double>(sim.particles().size());
+    rep.rms_force_over_Pd = rms_force(sim) / target;  // d = 1
+    rep.fire_stops = quench.resets();
     if (const HealthCheck h = check_health(sim, limits); !h.problem.empty()) throw SimulationError(h.problem);
-    if (std::abs(rep.sigma_xx_over_P - 1.0) < 0.01 && std::abs(rep.sigma_yy_over_P - 1.0) < 0.01 &&
-        rep.kinetic_energy_per_grain - rep.free_spin_energy_per_grain < 1e-5) {
+    const bool at_rest = fire ? rep.rms_force_over_Pd < kFireForceTolerance
+                              : rep.kinetic_energy_per_grain - rep.free_spin_energy_per_grain < 1e-5;
+    if (std::abs(rep.sigma_xx_over_P - 1.0) < 0.01 && std::abs(rep.sigma_yy_over_P - 1.0) < 0.01 && at_rest) {
       rep.converged = true;
       break;
     }

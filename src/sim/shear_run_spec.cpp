@@ -31,7 +31,7 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
   for (const char* k :
-       {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping", "rolling_friction"})
+       {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping", "rolling_friction", "preparation"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -197,6 +197,8 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.unclipped_dashpot) j["dashpot"] = "unclipped";
   if (s.tangential_damping > 0.0) j["tangential_damping"] = s.tangential_damping;
   if (s.rolling_friction > 0.0) j["rolling_friction"] = s.rolling_friction;
+  // issue 32's preparation, likewise: a record without the key was prepared by compression
+  if (s.preparation != PreparationMethod::Compression) j["preparation"] = to_string(s.preparation);
   return j;
 }
 

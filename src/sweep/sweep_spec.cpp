@@ -39,6 +39,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "dashpot",
                                         "tangential_damping",
                                         "rolling_friction",
+                                        "preparation",
                                         "max_overlap",
                                         "comment"};
 
@@ -101,6 +102,11 @@ void read_run(const nlohmann::json& run, const std::string& prefix, const std::s
       throw InputError(prefix + "size_law", "must be \"diameter\" or \"area\" in " + source);
     base.size_law = size_law_from_string(run["size_law"].get<std::string>(), prefix + "size_law");
   }
+  if (run.contains("preparation")) {
+    if (!run["preparation"].is_string())
+      throw InputError(prefix + "preparation", "must be \"compression\" or \"fire\" in " + source);
+    base.preparation = preparation_method_from_string(run["preparation"].get<std::string>(), prefix + "preparation");
+  }
   if (run.contains("damping")) {
     const nlohmann::json& v = run["damping"];
     if (!v.is_string() || (v != "per-pair" && v != "single"))
@@ -137,6 +143,14 @@ nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s);
 
 double predicted_preparation_steps(const ShearRunSpec& s) {
   if (!s.prepared_in.empty()) return 0.0;  // a saved packing is loaded, not made
+  if (s.preparation == PreparationMethod::Fire) {
+    // FIRE's time grows as log N and falls with K (docs/performance.md "Large cells", seed 1):
+    // 13, 17, 22 and 32 t_i at N = 10^3 to 10^6 (K = 1e-3); 11, 17, 27 and 51 t_i at
+    // K = 1e-2 to 1e-5 (N = 10^4). At its own step t_c / min(n_c, 20).
+    const double dt = smallest_pair_collision_time(s) / std::min(s.steps_per_collision, kFireStepsPerCollision);
+    const double decades = std::log10(static_cast<double>(s.n) / 1e4);
+    return std::max(8.0, 17.0 * (1.0 + 0.3 * decades) * std::pow(s.softness / 1e-3, -0.2)) / dt;
+  }
   const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
   // the compression's time grows with N (docs/performance.md, measured at K = 1e-3, n_c = 50):
   // 18 t_i at N = 10^3, 32 at 10^4, 92 at 10^5; linear in log10 N between those, the last

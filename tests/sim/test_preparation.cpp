@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/integrate/fire_quench.hpp"
 #include "grainflow/run/shear_run.hpp"
 #include "grainflow/sim/preparation.hpp"
 #include "grainflow/sim/state_io.hpp"
@@ -228,4 +229,88 @@ TEST(Preparation, SizesUniformInAreaAreTheQuantilesOfDSquared) {
   EXPECT_FALSE(run_parameters(s).contains("size_law"));
   s.size_law = SizeLaw::UniformArea;
   EXPECT_EQ(run_parameters(s)["size_law"], "area");
+}
+
+// Issue 32's preparation: FIRE ends at mechanical equilibrium at P (the rms net force on a
+// grain below kFireForceTolerance P d), in fewer steps than the compression method, and the
+// record keys it.
+TEST(Preparation, FireBringsThePackingToRestAtPInFewerStepsThanTheCompression) {
+  PackingSpec spec;
+  spec.n = 1000;
+  spec.seed = 2;
+  SimParams params;
+  params.contact.restitution = kPreparationRestitution;
+  RandomGas gas = random_gas(spec, 1.0);
+  Simulation md(params, gas.grains, gas.box);
+  const CompressionReport old = compress_to_pressure(md, 500.0);
+  params.steps_per_collision = kFireStepsPerCollision;
+  Simulation fired(params, std::move(gas.grains), gas.box);
+  const CompressionReport rep = compress_to_pressure(fired, 500.0, {}, nullptr, PreparationMethod::Fire);
+  ASSERT_TRUE(old.converged && rep.converged);
+  EXPECT_NEAR(rep.sigma_xx_over_P, 1.0, 0.01);
+  EXPECT_NEAR(rep.sigma_yy_over_P, 1.0, 0.01);
+  EXPECT_LT(rep.rms_force_over_Pd, kFireForceTolerance);
+  EXPECT_GT(rep.fire_stops, 0);
+  EXPECT_LT(rep.steps, old.steps / 2) << "FIRE " << rep.steps << " steps, compression " << old.steps;
+  EXPECT_GT(rep.solid_fraction, 0.75);  // jammed: the frictional packing at K = 1e-3 is near 0.79
+  ShearRunSpec s;
+  EXPECT_FALSE(run_parameters(s).contains("preparation"));  // existing records keep their keys
+  s.preparation = PreparationMethod::Fire;
+  EXPECT_EQ(run_parameters(s)["preparation"], "fire");
+  EXPECT_EQ(packing_key(s)["preparation"], "fire");
+  EXPECT_THROW(preparation_method_from_string("quench", "--preparation"), InputError);
+}
+
+// Why FIRE, and not the dashpots alone, makes a large cell's preparation short: a dashpot
+// acts on relative velocities, so it damps a wave the less the longer the wave, while FIRE's
+// uphill stops take any wave out within a period. The cell's longest transverse wave is set on
+// a packing at rest at P, in a cell of 2000 grains and one twice as wide; its amplitude is the
+// velocity field's projection on it, so the packing's own creep (incoherent) does not count.
+TEST(Preparation, FireTakesOutTheLongWavesThatTheDashpotsDampTheLessTheLongerTheyAre) {
+  SimParams params;
+  params.contact.restitution = kPreparationRestitution;
+  params.steps_per_collision = kFireStepsPerCollision;
+  // the largest amplitude of v_x = a sin(2 pi y / L_y) over t in [5, 10] t_i, over a(0)
+  auto amplitude_left = [&](std::size_t n, bool fire) {
+    PackingSpec spec;
+    spec.n = n;
+    spec.seed = 4;
+    RandomGas gas = random_gas(spec, 1.0);
+    Simulation sim(params, std::move(gas.grains), gas.box);
+    EXPECT_TRUE(compress_to_pressure(sim, 500.0, {}, nullptr, PreparationMethod::Fire).converged);
+    sim.set_control(CellControl::Fixed);
+    const double k = 2.0 * std::numbers::pi / sim.box().ly(), a0 = 0.05;  // [d/t_i]
+    Particles& p = sim.particles_mut();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.vx[i] = a0 * std::sin(k * p.y[i]);
+      p.vy[i] = p.omega[i] = 0.0;
+    }
+    auto projection = [&] {
+      const Particles& q = sim.particles();
+      double num = 0.0, den = 0.0;
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const double w = std::sin(k * q.y[i]);
+        num += q.mass(i) * q.vx[i] * w;
+        den += q.mass(i) * w * w;
+      }
+      return num / den;
+    };
+    FireQuench quench;
+    double most = 0.0;
+    for (const double t0 = sim.time(); sim.time() - t0 < 10.0;) {
+      sim.step();
+      if (fire) quench.update(sim.particles_mut(), 1);
+      if (sim.time() - t0 > 5.0) most = std::max(most, std::abs(projection()));
+    }
+    return most / a0;
+  };
+  const double short_wave = amplitude_left(2000, false), long_wave = amplitude_left(8000, false);
+  const double short_fire = amplitude_left(2000, true), long_fire = amplitude_left(8000, true);
+  EXPECT_GT(long_wave, 1.4 * short_wave) << "dashpots: " << short_wave << " at L, " << long_wave << " at 2 L";
+  EXPECT_LT(short_fire, 0.1);
+  EXPECT_LT(long_fire, 0.1);
+  RecordProperty("dashpots_L", std::to_string(short_wave));  // in --gtest_output=json, for docs/model.md
+  RecordProperty("dashpots_2L", std::to_string(long_wave));
+  RecordProperty("fire_L", std::to_string(short_fire));
+  RecordProperty("fire_2L", std::to_string(long_fire));
 }

@@ -49,6 +49,30 @@ RandomGas random_gas(const PackingSpec& spec, double density);
 // the least dissipative restitution a packing is compressed with
 inline constexpr double kPreparationRestitution = 0.5;
 
+// How the gas is brought to rest at P (docs/model.md section 11):
+// - Compression: molecular dynamics under the isotropic control (response 10 t_i) until the
+//   kinetic energy per grain is below 1e-5 P d^2; the method of every record before issue 32.
+//   Its time grows with N (18, 32 and 92 t_i at 10^3, 10^4 and 10^5): the long-wavelength
+//   modes, which the contacts' dashpots hardly damp, hold the energy.
+// - Fire: a denser gas (kFireInitialFraction), the same control (response 5 t_i) with FIRE's
+//   quench after every step
+//   (integrate/fire_quench.hpp), at a coarser step (n_c = kFireStepsPerCollision), until the
+//   rms net force on a grain is below kFireForceTolerance P d: a test of mechanical
+//   equilibrium, which the FIRE stops cannot pass by zeroing the velocities.
+enum class PreparationMethod { Compression, Fire };
+const char* to_string(PreparationMethod m);
+PreparationMethod preparation_method_from_string(const std::string& name, const std::string& field);
+// the n_c of a FIRE preparation (the run's own when that is smaller): the packing is brought to
+// rest, not followed in time, and velocity Verlet holds to n_c = 1.75 (docs/robustness.md)
+inline constexpr double kFireStepsPerCollision = 20.0;
+// the random gas of a FIRE preparation starts denser than the compression method's 0.4: at
+// N = 10^4 it then ends after a median 19 t_i instead of 23.5 (5 seeds); 0.48 gains no more
+// within the seeds' spread, and 0.5 is past what random sequential addition reaches
+inline constexpr double kFireInitialFraction = 0.45;
+// a FIRE preparation ends when the rms net contact force on a grain is below this times P d; the
+// compression method ended at 1.2e-2 (N = 10^4, K = 1e-3, seed 1: docs/performance.md)
+inline constexpr double kFireForceTolerance = 1e-2;
+
 struct CompressionReport {
   double time = 0.0;  // [t_i]
   std::int64_t steps = 0;
@@ -56,17 +80,23 @@ struct CompressionReport {
   double sigma_xx_over_P = 0.0, sigma_yy_over_P = 0.0;  // averaged over the last check window
   double kinetic_energy_per_grain = 0.0;                // [P d^2], translation and rotation of every grain
   double free_spin_energy_per_grain = 0.0;              // [P d^2], of that: the spin of grains touching nothing
+  double rms_force_over_Pd = 0.0;                       // sqrt(<|F_i|^2>) / (P d), the net contact force on a grain
+  std::int64_t fire_stops = 0;                          // FIRE's uphill stops (Fire only)
   bool converged = false;
 };
 
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
-// window of 2 t_i, are within 1% of P and the grains are nearly at rest (kinetic energy per
-// grain < 1e-5 P d^2, leaving out the spin of grains that touch nothing: no contact can ever
-// take it away, and it carries no stress), or max_time passes. The state's health is checked every window: a
-// blow-up throws SimulationError with the diagnostic. If `steps_done` is given, the steps made
-// so far are stored in it after every step (for a watcher on another thread).
+// window, are within 1% of P and the grains are at rest, or max_time passes:
+// - Compression: windows of 2 t_i; at rest when the kinetic energy per grain is < 1e-5 P d^2,
+//   leaving out the spin of grains that touch nothing (no contact can ever take it away, and it
+//   carries no stress);
+// - Fire: windows of 1 t_i; at rest when the rms net force on a grain is < kFireForceTolerance P d.
+// The state's health is checked every window: a blow-up throws SimulationError with the
+// diagnostic. If `steps_done` is given, the steps made so far are stored in it after every
+// step (for a watcher on another thread).
 CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {},
-                                       std::atomic<std::int64_t>* steps_done = nullptr);
+                                       std::atomic<std::int64_t>* steps_done = nullptr,
+                                       PreparationMethod method = PreparationMethod::Compression);
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
 // rotation -gd/2 are added to the grains (unless from_rest: then the grains start at rest and
