@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """Issue 32's acceptance test: does the sheared steady state remember how its packing was made?
 
-For every state point of a database that holds records made from both preparations (the
-compression method: no "preparation" parameter; FIRE: "preparation": "fire"), the seeds' mean of
-each observable, its standard error from the seeds' scatter (sd / sqrt(m)), and the difference
-new - old in units of the combined error (z). The preparation is forgotten if |z| stays within
-what chance gives: |z| > 2 in about 5% of cells, > 3 in 0.3%. Markdown on stdout.
-    tools/preparation_acceptance.py results/preparation/acceptance.gfdb [--reference DB ...]
---reference adds the compression records of other databases at the same settings (the
-calibration's 32 seeds at (0.1, 1e-3), N = 10^4, say) to the old side.
+For every setting of the FIRE database's records ("preparation": "fire"), the seeds' mean of each
+observable in it and in the compression method's records of the same setting (no "preparation"
+parameter), each with its standard error from the records' own errors (sqrt(sum err^2) / m:
+calibrated against seed scatter in docs/error-bars.md; with 4 seeds the scatter itself has 3
+degrees of freedom and is too rough to divide by) and, beside it, from the seeds' scatter
+(sd / sqrt(m)); and the difference fire - compression in units of the combined error (z). The packing is forgotten if
+|z| stays within what chance gives: |z| > 2 in about 5% of cells, > 3 in 0.3%. Markdown on stdout.
+    tools/preparation_acceptance.py results/preparation/acceptance-fire.gfdb \
+        results/preparation/acceptance-compression.gfdb [--reference DB ...]
+(two databases: one holds a state point and seed once). --reference adds the compression
+records of other databases at the same setting (the calibration's 32 seeds at (0.1, 1e-3),
+N = 10^4, say) as a second comparison.
 """
 import argparse
 import math
@@ -41,26 +45,32 @@ def groups(paths):
 
 
 def seed_mean(by_seed, name):
-    """the seeds' mean, its standard error from their scatter, and the count"""
-    xs = [o[name]["value"] for o in by_seed.values() if name in o and o[name].get("value") is not None]
-    m = len(xs)
+    """the seeds' mean, its standard error from the records' errors, from the seeds' scatter,
+    and the count"""
+    obs = [o[name] for o in by_seed.values() if name in o and o[name].get("value") is not None]
+    m = len(obs)
     if m < 2:
         return None
+    xs = [o["value"] for o in obs]
     mean = sum(xs) / m
     sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (m - 1))
-    return mean, sd / math.sqrt(m), m
+    reported = math.sqrt(sum(o.get("stderr", 0.0) ** 2 for o in obs)) / m
+    return mean, reported, sd / math.sqrt(m), m
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("db")
+    ap.add_argument("fire_db")
+    ap.add_argument("compression_db")
     ap.add_argument("--reference", nargs="*", default=[], help="more databases for the compression side")
     args = ap.parse_args()
-    own = groups([args.db])
+    own = groups([args.fire_db, args.compression_db])
     ref = groups(args.reference) if args.reference else {}
     settings = sorted({s for s, prep in own if prep == "fire"})
     if not settings:
-        sys.exit(f"{args.db}: no record made with --preparation fire")
+        sys.exit(f"{args.fire_db}: no completed record made with --preparation fire")
+    print("Each cell: the seeds' mean +- its error from the records' errors (from the seeds' scatter).")
+    print()
     print("| setting | preparation | seeds | " + " | ".join(OBSERVABLES) + " |")
     print("|---|---|---|" + "---|" * len(OBSERVABLES))
     worst = 0.0
@@ -70,9 +80,7 @@ def main():
         new = own.get((s, "fire"), {})
         sides = [("compression", own.get((s, "compression"), {}))]
         if (s, "compression") in ref:
-            merged = dict(ref[(s, "compression")])
-            merged.update({("own", k): v for k, v in sides[0][1].items()})
-            sides.append(("compression, with --reference", merged))
+            sides.append(("compression, --reference", ref[(s, "compression")]))
         rows = {"fire": new}
         rows.update(dict(sides))
         stats = {name: {o: seed_mean(r, o) for o in OBSERVABLES} for name, r in rows.items()}
@@ -80,7 +88,7 @@ def main():
             cols = []
             for o in OBSERVABLES:
                 st = stats[name][o]
-                cols.append("-" if st is None else f"{st[0]:.4g} +- {st[1]:.2g}")
+                cols.append("-" if st is None else f"{st[0]:.4g} +- {st[1]:.2g} ({st[2]:.2g})")
             print(f"| {label} | {name} | {len(r)} | " + " | ".join(cols) + " |")
         for name, _ in sides:
             cols = []

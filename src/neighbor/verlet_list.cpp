@@ -35,23 +35,56 @@ inline bool in_reach(const Particles& p, const LeesEdwardsBox& box, std::size_t 
 }  // namespace
 
 void VerletList::finish_rows(const std::vector<std::uint32_t>& count,
-                             const std::vector<std::vector<std::uint32_t>>& blocks) {
+                             const std::vector<std::vector<std::uint32_t>>& blocks, int threads) {
   const std::size_t n = count.size();
   row_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + count[i];
   partner.resize(row_start[n]);
   owner.resize(row_start[n]);
-  auto at = partner.begin();
-  for (const auto& b : blocks) at = std::copy(b.begin(), b.end(), at);
-  for (std::size_t i = 0; i < n; ++i)
-    std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
-  // transposed index by counting sort on the partner; pair order within a column ascends
+  std::vector<std::size_t> block_at(blocks.size() + 1, 0);
+  for (std::size_t b = 0; b < blocks.size(); ++b) block_at[b + 1] = block_at[b] + blocks[b].size();
+  const auto rows = static_cast<long long>(n), n_blocks = static_cast<long long>(blocks.size());
+  const int t_count = std::max(1, threads);
+#pragma omp parallel num_threads(t_count)
+  {
+#pragma omp for schedule(static) nowait
+    for (long long b = 0; b < n_blocks; ++b)
+      std::copy(blocks[b].begin(), blocks[b].end(), partner.begin() + static_cast<long>(block_at[b]));
+#pragma omp for schedule(static)
+    for (long long i = 0; i < rows; ++i)
+      std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
+  }
+  // The transposed index by counting sort on the partner, pair order ascending within a
+  // column: thread t counts the partners of its contiguous range of pairs, and its pairs of
+  // column j go after the lower threads' (the same order as one pass over all pairs).
+  const std::size_t n_pairs = partner.size();
+  column_counts_.assign(static_cast<std::size_t>(t_count) * (n + 1), 0);
   col_start.assign(n + 1, 0);
-  for (std::uint32_t j : partner) ++col_start[j + 1];
-  for (std::size_t k = 0; k < n; ++k) col_start[k + 1] += col_start[k];
-  col_pair.resize(partner.size());
-  std::vector<std::uint32_t> fill(col_start.begin(), col_start.end() - 1);
-  for (std::uint32_t k = 0; k < partner.size(); ++k) col_pair[fill[partner[k]]++] = k;
+  col_pair.resize(n_pairs);
+#pragma omp parallel num_threads(t_count)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    std::uint32_t* mine = column_counts_.data() + t * (n + 1);
+    const Block range = static_block(n_pairs, t, static_cast<std::size_t>(t_count));
+    for (std::size_t k = range.lo; k < range.hi; ++k) ++mine[partner[k]];
+#pragma omp barrier
+#pragma omp single
+    {
+      // column j starts after every column before it; within it, thread t after threads < t
+      std::uint32_t at = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        col_start[j] = at;
+        for (std::size_t u = 0; u < static_cast<std::size_t>(t_count); ++u) {
+          std::uint32_t& c = column_counts_[u * (n + 1) + j];
+          const std::uint32_t here = c;
+          c = at;
+          at += here;
+        }
+      }
+      col_start[n] = at;
+    }
+    for (std::size_t k = range.lo; k < range.hi; ++k) col_pair[mine[partner[k]]++] = static_cast<std::uint32_t>(k);
+  }
 }
 
 void VerletList::build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin) {
@@ -65,7 +98,7 @@ void VerletList::build_brute_force(const Particles& p, const LeesEdwardsBox& box
         blocks_[0].push_back(static_cast<std::uint32_t>(j));
         ++count_[i];
       }
-  finish_rows(count_, blocks_);
+  finish_rows(count_, blocks_, 1);
 }
 
 void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double skin, int threads) {
@@ -162,7 +195,7 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
       count_[i] = static_cast<std::uint32_t>(out.size() - first);
     }
   }
-  finish_rows(count_, blocks_);
+  finish_rows(count_, blocks_, threads);
 }
 
 }  // namespace grainflow

@@ -98,7 +98,9 @@ void Simulation::sort_grains() {
   const int nx = std::max(1, static_cast<int>(box_.lx() / reach));
   const int ny = std::max(1, static_cast<int>(box_.ly() / reach));
   std::vector<std::uint32_t> key(n), order(n), new_of_old(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto grains = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(params_.threads)
+  for (long long i = 0; i < grains; ++i) {
     const int cx = std::min(nx - 1, static_cast<int>(p_.x[i] / box_.lx() * nx));
     const int cy = std::min(ny - 1, static_cast<int>(p_.y[i] / box_.ly() * ny));
     // serpentine rows keep the end of one row next to the start of the next
@@ -118,7 +120,7 @@ void Simulation::sort_grains() {
       xi.push_back(history_.xi[k]);
       if (!history_.roll.empty()) roll.push_back(history_.roll[k]);
     }
-  p_.permute(order);
+  p_.permute(order, params_.threads);
   KeyedHistory keyed = keyed_history(n, a, b, xi, roll);
   list_.row_start = std::move(keyed.rows);
   list_.partner = std::move(keyed.cols);
@@ -129,7 +131,7 @@ void Simulation::rebuild_list() {
   if (params_.sort_every_builds > 0 && list_builds_ % params_.sort_every_builds == 0) sort_grains();
   const std::vector<std::uint32_t> old_rows = list_.row_start, old_cols = list_.partner;
   list_.build(p_, box_, params_.skin, params_.threads);
-  history_.carry_over(old_rows, old_cols, list_.row_start, list_.partner);
+  history_.carry_over(old_rows, old_cols, list_.row_start, list_.partner, params_.threads);
   update_pair_constants();
   moved_.reset(p_.size());
   ++list_builds_;
@@ -138,7 +140,9 @@ void Simulation::rebuild_list() {
 void Simulation::update_pair_constants() {
   const std::size_t n_pairs = list_.pair_count();
   pair_gamma_.resize(n_pairs);
-  for (std::size_t k = 0; k < n_pairs; ++k) {
+  const auto pairs = static_cast<long long>(n_pairs);
+#pragma omp parallel for schedule(static) num_threads(params_.threads)
+  for (long long k = 0; k < pairs; ++k) {
     const double mi = p_.mass(list_.owner[k]), mj = p_.mass(list_.partner[k]);
     pair_gamma_[k] = law_.damping(mi * mj / (mi + mj));  // gamma_n = 2 zeta sqrt(m_eff k_n)
   }
@@ -151,7 +155,8 @@ void Simulation::update_pair_constants() {
   }
   // the slots are zero; a spring carried over from the old list is the only state to clear
   pair_live_.resize(n_pairs);
-  for (std::size_t k = 0; k < n_pairs; ++k) pair_live_[k] = history_.holds(k) ? 1 : 0;
+#pragma omp parallel for schedule(static) num_threads(params_.threads)
+  for (long long k = 0; k < pairs; ++k) pair_live_[k] = history_.holds(k) ? 1 : 0;
 }
 
 void Simulation::set_history(ContactHistory h) {

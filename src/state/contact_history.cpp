@@ -8,7 +8,7 @@ namespace grainflow {
 
 void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
                                 const std::vector<std::uint32_t>& new_rows,
-                                const std::vector<std::uint32_t>& new_cols) {
+                                const std::vector<std::uint32_t>& new_cols, int threads) {
   std::vector<double> next(new_cols.size(), 0.0);
   std::vector<double> next_roll(roll.empty() ? 0 : new_cols.size(), 0.0);
   const std::size_t n_rows = new_rows.empty() ? 0 : new_rows.size() - 1;
@@ -16,7 +16,10 @@ void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows, cons
   const bool have_roll = !roll.empty() && roll.size() == old_cols.size();
   if (have_old) {
     // both rows are sorted by partner: a merge walk finds the surviving pairs
-    for (std::size_t i = 0; i < n_rows && i + 1 < old_rows.size(); ++i) {
+    const auto rows = static_cast<long long>(std::min(n_rows, old_rows.size() - 1));
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long long r = 0; r < rows; ++r) {
+      const auto i = static_cast<std::size_t>(r);
       std::uint32_t a = old_rows[i];
       const std::uint32_t a_end = old_rows[i + 1];
       for (std::uint32_t b = new_rows[i]; b < new_rows[i + 1]; ++b) {

@@ -12,14 +12,18 @@ void Particles::resize(std::size_t n) {
   for (std::size_t i = old; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
 }
 
-void Particles::permute(const std::vector<std::uint32_t>& order) {
+void Particles::permute(const std::vector<std::uint32_t>& order, int threads) {
+  const auto n = static_cast<long long>(order.size());
   std::vector<double> tmp(order.size());
   for (auto* column : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &inv_mass, &inv_inertia}) {
-    for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = (*column)[order[k]];
+    const std::vector<double>& from = *column;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long long k = 0; k < n; ++k) tmp[k] = from[order[k]];
     column->swap(tmp);
   }
   std::vector<std::uint32_t> ids(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) ids[k] = id[order[k]];
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long k = 0; k < n; ++k) ids[k] = id[order[k]];
   id.swap(ids);
 }
 

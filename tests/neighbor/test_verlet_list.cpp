@@ -103,3 +103,26 @@ TEST(RebuildCriterion, CountsDisplacementShearAndDilation) {
   EXPECT_TRUE(list_is_stale(0.0, 0.084, 0.0, 2.4, 0.2));
   EXPECT_TRUE(list_is_stale(0.0, 0.0, 0.08, 2.4, 0.2));
 }
+
+// Issue 32: the rows, the owners and the transposed index are assembled on several threads;
+// they must be the one-thread list to the last index (the transposed index's columns ascend in
+// pair order however the pairs were split among the threads).
+TEST(VerletList, TheListIsTheSameOnOneTwoAndThreeThreads) {
+  Random rng(8);
+  LeesEdwardsBox box(40, 30, 0.2);
+  box.set_shift(13.7);
+  Particles p = random_disks(1500, 40, 30, rng);
+  VerletList one;
+  one.build(p, box, 0.2, 1);
+  for (int threads : {2, 3}) {
+    VerletList many;
+    many.build(p, box, 0.2, threads);
+    EXPECT_EQ(many.row_start, one.row_start) << threads;
+    EXPECT_EQ(many.partner, one.partner) << threads;
+    EXPECT_EQ(many.owner, one.owner) << threads;
+    EXPECT_EQ(many.col_start, one.col_start) << threads;
+    EXPECT_EQ(many.col_pair, one.col_pair) << threads;
+  }
+  for (std::size_t j = 0; j < p.size(); ++j)  // a column's pairs in ascending pair order
+    for (std::uint32_t m = one.col_start[j]; m + 1 < one.col_start[j + 1]; ++m) EXPECT_LT(one.col_pair[m], one.col_pair[m + 1]);
+}

@@ -52,3 +52,15 @@ TEST(ContactHistory, KeyedRollingSpringChangesSignWithThePairsOrder) {
   EXPECT_EQ(k.history.roll, (std::vector<double>{0.0625, -0.125}));  // the rolling one odd
   EXPECT_TRUE(keyed_history(3, {2}, {0}, {0.5}).history.roll.empty());
 }
+
+TEST(ContactHistory, CarriesTheSameSpringsOnSeveralThreads) {
+  // old: 0-{1,4}, 1-{3}, 2-{4,5}, 3-{5}; new: 0-{4}, 1-{3,5}, 2-{4}, 3-{4,5}
+  const std::vector<std::uint32_t> old_rows = {0, 2, 3, 5, 6, 6, 6}, old_cols = {1, 4, 3, 4, 5, 5};
+  const std::vector<std::uint32_t> new_rows = {0, 1, 3, 4, 6, 6, 6}, new_cols = {4, 3, 5, 4, 4, 5};
+  ContactHistory one, two;
+  one.xi = two.xi = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  one.carry_over(old_rows, old_cols, new_rows, new_cols, 1);
+  two.carry_over(old_rows, old_cols, new_rows, new_cols, 2);
+  EXPECT_EQ(one.xi, two.xi);
+  EXPECT_EQ(one.xi, (std::vector<double>{0.2, 0.3, 0.0, 0.4, 0.0, 0.6}));
+}

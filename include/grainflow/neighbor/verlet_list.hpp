@@ -29,12 +29,15 @@ struct VerletList {
 
  private:
   // The compressed rows from count[i] partners of each owner i and the partners themselves, in
-  // blocks of consecutive owners (block b's owners all precede block b+1's; each row sorted).
-  void finish_rows(const std::vector<std::uint32_t>& count, const std::vector<std::vector<std::uint32_t>>& blocks);
+  // blocks of consecutive owners (block b's owners all precede block b+1's; each row sorted),
+  // on `threads` threads (the same result on any count)
+  void finish_rows(const std::vector<std::uint32_t>& count, const std::vector<std::vector<std::uint32_t>>& blocks,
+                   int threads);
   // per-thread partners and per-owner counts, kept between builds: a build allocates nothing
   // once they have grown (one vector a grain cost 10^4 allocations a build)
   std::vector<std::vector<std::uint32_t>> blocks_;
   std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> column_counts_;  // the transposed index's per-thread counts, then cursors
 };
 
 // Largest pair reach 2 r_max + skin, and the check that the cell is wide enough for it.

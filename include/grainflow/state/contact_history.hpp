@@ -20,9 +20,10 @@ struct ContactHistory {
 
   // Move the springs from the pair order (old_rows, old_cols) to (new_rows, new_cols).
   // Rows are indexed by i; each row lists partners j > i in ascending order. Pairs absent
-  // from the old list start with xi = 0.
+  // from the old list start with xi = 0. Rows are independent: `threads` share them.
   void carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
-                  const std::vector<std::uint32_t>& new_rows, const std::vector<std::uint32_t>& new_cols);
+                  const std::vector<std::uint32_t>& new_rows, const std::vector<std::uint32_t>& new_cols,
+                  int threads = 1);
 };
 
 // Springs given as (i, j, xi[, roll]) in any order, put in compressed rows over n grains

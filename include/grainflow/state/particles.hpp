@@ -31,8 +31,9 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
-  // reorder every column: new slot k holds the grain that was in slot order[k]
-  void permute(const std::vector<std::uint32_t>& order);
+  // reorder every column: new slot k holds the grain that was in slot order[k] (the slots
+  // shared among `threads`)
+  void permute(const std::vector<std::uint32_t>& order, int threads = 1);
 
   // radius r, and the mass and moment of inertia of `body` of density rho
   void set_grain(std::size_t i, double r, double rho, GrainBody body);
