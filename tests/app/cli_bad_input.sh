@@ -32,6 +32,7 @@ check "--damping: one damping coefficient for all pairs overdamps" --damping sin
 check "--damping: must be per-pair or single" --damping sometimes
 check "--grain-body: must be disk or sphere" --grain-body cube
 check "--size-law: must be diameter or area" --size-law volume
+check "--preparation: must be \"compression\" or \"fire\"" --preparation quench
 check "--dashpot: must be clipped or unclipped" --dashpot sticky
 check "--tangential-damping: must be in" --tangential-damping 1.5
 check "--rolling-friction: must be in" --rolling-friction -0.1
