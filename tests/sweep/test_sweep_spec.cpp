@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/run/shear_preparation.hpp"
 #include "grainflow/sweep/sweep_spec.hpp"
 
 using namespace grainflow;
@@ -121,4 +123,22 @@ TEST(SweepSpec, ShippedSweepsAreValid) {
     ++studies;
   }
   EXPECT_GE(studies, 12u);
+}
+
+// Issue 32's cost model for a FIRE preparation: within 30% of the steps a preparation takes, at
+// two N and two K (the counts are deterministic; docs/performance.md "Large cells" has them to
+// 10^6 and K = 1e-5).
+TEST(SweepSpec, TheCostModelPredictsAFirePreparationWithin30Percent) {
+  for (const auto& [n, K] : {std::pair<std::size_t, double>{1000, 1e-3}, {3000, 1e-3}, {1000, 1e-2}, {1000, 1e-4}}) {
+    ShearRunSpec s;
+    s.n = n;
+    s.softness = K;
+    s.preparation = PreparationMethod::Fire;
+    nlohmann::json prep;
+    prepare_shear(s, prep, {});
+    ASSERT_TRUE(prep.at("converged").get<bool>()) << n << " " << K;
+    const double predicted = predicted_preparation_steps(s), took = prep.at("steps").get<double>();
+    EXPECT_NEAR(predicted / took, 1.0, 0.3) << "N = " << n << ", K = " << K << ": predicted " << predicted
+                                            << ", took " << took;
+  }
 }
