@@ -42,14 +42,14 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     ps.body = spec.grain_body;
     ps.law = spec.size_law;
     ps.aspect = spec.aspect;
-    if (spec.preparation == PreparationMethod::Fire) ps.initial_fraction = kFireInitialFraction;
+    const bool fire = spec.preparation == PreparationMethod::Fire;
+    if (fire) ps.initial_fraction = kFireInitialFraction;
     RandomGas gas = random_gas(ps, params.density);
     // compressed with the run's law, but with at least the dissipation of e = 0.5: a nearly
     // elastic packing takes ~1/(1-e) times longer to come to rest (an elastic frictionless one
     // took 706 t_i instead of ~30), and the sheared state forgets its packing (docs/model.md)
     SimParams prep_params = params;
     prep_params.contact.restitution = std::min(spec.restitution, kPreparationRestitution);
-    const bool fire = spec.preparation == PreparationMethod::Fire;
     if (fire) prep_params.steps_per_collision = std::min(spec.steps_per_collision, kFireStepsPerCollision);
     sim = std::make_unique<Simulation>(prep_params, std::move(gas.grains), gas.box);
     say((fire ? "bringing " : "compressing ") + std::to_string(spec.n) + " disks to rest at P" +
