@@ -63,9 +63,11 @@ void VerletList::finish_rows(const std::vector<std::uint32_t>& count,
   col_pair.resize(n_pairs);
 #pragma omp parallel num_threads(t_count)
   {
+    // the team the runtime gave (it may be smaller than asked)
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     std::uint32_t* mine = column_counts_.data() + t * (n + 1);
-    const Block range = static_block(n_pairs, t, static_cast<std::size_t>(t_count));
+    const Block range = static_block(n_pairs, t, team);
     for (std::size_t k = range.lo; k < range.hi; ++k) ++mine[partner[k]];
 #pragma omp barrier
 #pragma omp single
@@ -74,7 +76,7 @@ void VerletList::finish_rows(const std::vector<std::uint32_t>& count,
       std::uint32_t at = 0;
       for (std::size_t j = 0; j < n; ++j) {
         col_start[j] = at;
-        for (std::size_t u = 0; u < static_cast<std::size_t>(t_count); ++u) {
+        for (std::size_t u = 0; u < team; ++u) {
           std::uint32_t& c = column_counts_[u * (n + 1) + j];
           const std::uint32_t here = c;
           c = at;
