@@ -15,39 +15,40 @@ records of other databases at the same setting (the calibration's 32 seeds at (0
 N = 10^4, say) as a second comparison.
 """
 import argparse
+import collections
+import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import error_calibration as calibration  # noqa: E402  tools/: the grouping by setting, its labels
 import gfdb  # noqa: E402
 
 OBSERVABLES = ["F", "dv_over_gd", "A", "Psi_gd", "mu_eff", "phi", "Z"]
-# what a record's setting is, apart from its seed and its preparation
-SETTING = ["I", "K", "N", "strain", "nc", "samples_per_strain", "pressure_response_strain"]
 
 
-def setting_of(parameters):
-    return tuple(parameters.get(k) for k in SETTING)
-
-
-def groups(paths):
-    """{(setting, preparation): {seed: observables}} over the completed records of `paths`"""
-    out = {}
+def by_setting(paths):
+    """{every parameter but the seed, as JSON: [records]} over the completed records of `paths`"""
+    out = collections.defaultdict(list)
     for path in paths:
-        for entry in gfdb.load(path, full=False)["records"].values():
-            if entry.get("status") != "completed":
-                continue
-            par = entry["parameters"]
-            key = (setting_of(par), par.get("preparation", "compression"))
-            out.setdefault(key, {})[par["seed"]] = entry["result"]["observables"]
+        for key, recs in calibration.settings_of(gfdb.load(path, full=False)).items():
+            out[key].extend(recs)
     return out
 
 
-def seed_mean(by_seed, name):
+def compression_twin(key):
+    """the setting of a FIRE setting made by the compression method: the same without the key"""
+    params = json.loads(key)
+    params.pop("preparation")
+    return json.dumps(params, sort_keys=True)
+
+
+def seed_mean(records, name):
     """the seeds' mean, its standard error from the records' errors, from the seeds' scatter,
     and the count"""
-    obs = [o[name] for o in by_seed.values() if name in o and o[name].get("value") is not None]
+    obs = [r["result"]["observables"][name] for r in records
+           if r["result"]["observables"].get(name, {}).get("value") is not None]
     m = len(obs)
     if m < 2:
         return None
@@ -64,9 +65,9 @@ def main():
     ap.add_argument("compression_db")
     ap.add_argument("--reference", nargs="*", default=[], help="more databases for the compression side")
     args = ap.parse_args()
-    own = groups([args.fire_db, args.compression_db])
-    ref = groups(args.reference) if args.reference else {}
-    settings = sorted({s for s, prep in own if prep == "fire"})
+    own = by_setting([args.fire_db, args.compression_db])
+    ref = by_setting(args.reference)
+    settings = sorted(k for k in own if json.loads(k).get("preparation") == "fire")
     if not settings:
         sys.exit(f"{args.fire_db}: no completed record made with --preparation fire")
     print("Each cell: the seeds' mean +- its error from the records' errors (from the seeds' scatter).")
@@ -76,12 +77,13 @@ def main():
     worst = 0.0
     cells = 0
     for s in settings:
-        label = " ".join(f"{k}={v}" for k, v in zip(SETTING[:4], s[:4]))
-        new = own.get((s, "fire"), {})
-        sides = [("compression", own.get((s, "compression"), {}))]
-        if (s, "compression") in ref:
-            sides.append(("compression, --reference", ref[(s, "compression")]))
-        rows = {"fire": new}
+        params = json.loads(s)
+        label = f"{calibration.label(params)} strain={params['strain']}"
+        twin = compression_twin(s)
+        sides = [("compression", own.get(twin, []))]
+        if twin in ref:
+            sides.append(("compression, --reference", ref[twin]))
+        rows = {"fire": own[s]}
         rows.update(dict(sides))
         stats = {name: {o: seed_mean(r, o) for o in OBSERVABLES} for name, r in rows.items()}
         for name, r in rows.items():

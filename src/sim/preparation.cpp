@@ -158,7 +158,8 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
   sim.set_control(CellControl::IsotropicXY);
   PressureControl pc = sim.params().pressure;
   // [t_i]: the gas closes at most 1/tau of its size per t_i; FIRE takes the closing's energy
-  // out as it comes, so it can close twice as fast (10^4 grains: 24 t_i at 5, 22 at 10, 21 at 3)
+  // out as it comes, so it can close twice as fast (10^4 grains from a gas at 0.4, seed 1: 24 t_i
+  // at 5, 22 at 10, 21 at 3)
   pc.response_time = fire ? 5.0 : 10.0;
   sim.set_pressure_control(pc);
   const double target = sim.params().pressure.target;

@@ -55,10 +55,10 @@ inline constexpr double kPreparationRestitution = 0.5;
 //   Its time grows with N (18, 32 and 92 t_i at 10^3, 10^4 and 10^5): the long-wavelength
 //   modes, which the contacts' dashpots hardly damp, hold the energy.
 // - Fire: a denser gas (kFireInitialFraction), the same control (response 5 t_i) with FIRE's
-//   quench after every step
-//   (integrate/fire_quench.hpp), at a coarser step (n_c = kFireStepsPerCollision), until the
-//   rms net force on a grain is below kFireForceTolerance P d: a test of mechanical
-//   equilibrium, which the FIRE stops cannot pass by zeroing the velocities.
+//   quench after every step (integrate/fire_quench.hpp), at a coarser step (n_c =
+//   kFireStepsPerCollision), until the rms net force on a grain is below kFireForceTolerance
+//   P d: a test of mechanical equilibrium, which the FIRE stops cannot pass by zeroing the
+//   velocities.
 enum class PreparationMethod { Compression, Fire };
 const char* to_string(PreparationMethod m);
 PreparationMethod preparation_method_from_string(const std::string& name, const std::string& field);
@@ -70,7 +70,8 @@ inline constexpr double kFireStepsPerCollision = 20.0;
 // within the seeds' spread, and 0.5 is past what random sequential addition reaches
 inline constexpr double kFireInitialFraction = 0.45;
 // a FIRE preparation ends when the rms net contact force on a grain is below this times P d; the
-// compression method ended at 1.2e-2 (N = 10^4, K = 1e-3, seed 1: docs/performance.md)
+// compression method ended at 1.0e-2 at N = 10^4 and 1.9e-2 at 10^3 (K = 1e-3, seed 1:
+// docs/performance.md "Large cells")
 inline constexpr double kFireForceTolerance = 1e-2;
 
 struct CompressionReport {
