@@ -71,6 +71,7 @@ class ProgressThread {
           out_.line(*m);
           predicted = true;
         }
+        if (auto m = watch_.phase_rate(now)) out_.line(*m);
         // progress lines follow the prediction (or, if no step has run yet, come anyway after 10 s)
         if ((predicted || std::chrono::duration<double>(now - start).count() >= 10.0) &&
             std::chrono::duration<double>(now - last).count() >= every) {

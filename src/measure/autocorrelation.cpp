@@ -13,51 +13,55 @@ Autocorrelation::Autocorrelation(std::size_t grains, std::size_t max_lag, std::s
       group_size_(std::max<std::size_t>(1, group_size)),
       pairing_(pairing) {}
 
-void Autocorrelation::add(const std::vector<double>& v) {
+void Autocorrelation::add(const std::vector<double>& v, int threads) {
   if (samples_ % origin_every_ == 0) {
     const std::size_t g = samples_ / origin_every_ / group_size_;
     if (g >= groups_.size())
       groups_.push_back({std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)});
     active_.push_back({samples_, v});
   }
-  // Each open origin's dot product with this sample, four origins a pass over the grains. Each
-  // sum keeps its own order over the grains, so the bits are those of one origin at a time; but
-  // four chains of adds now overlap, where one chain of n dependent adds an origin waited on
-  // the add's latency (at (0.9, 1e-3) that was 111-119 us a step: docs/performance.md).
+  open_.clear();
+  for (const Origin& o : active_) open_.push_back(o.v.data());
+  const std::size_t m = open_.size();
   const double* w = v.data();
-  auto accumulate = [&](const Origin& o, double s) {
-    Group& grp = groups_[o.sample / origin_every_ / group_size_];
-    grp.c[samples_ - o.sample] += s;
-    grp.count[samples_ - o.sample] += 1.0;
-  };
-  auto it = active_.begin();
-  if (pairing_ == Pairing::SquaredDifference) {
-    for (; it != active_.end(); ++it) {
-      const double* a = it->v.data();
-      double s = 0.0;
-      for (std::size_t i = 0; i < n_; ++i) s += (w[i] - a[i]) * (w[i] - a[i]);
-      accumulate(*it, s);
-    }
-  }
-  for (; active_.end() - it >= 4; it += 4) {
-    const double *a0 = it[0].v.data(), *a1 = it[1].v.data(), *a2 = it[2].v.data(), *a3 = it[3].v.data();
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    for (std::size_t i = 0; i < n_; ++i) {
-      s0 += a0[i] * w[i];
-      s1 += a1[i] * w[i];
-      s2 += a2[i] * w[i];
-      s3 += a3[i] * w[i];
-    }
-    accumulate(it[0], s0);
-    accumulate(it[1], s1);
-    accumulate(it[2], s2);
-    accumulate(it[3], s3);
-  }
-  for (; it != active_.end(); ++it) {
-    const double* a = it->v.data();
-    double s = 0.0;
-    for (std::size_t i = 0; i < n_; ++i) s += a[i] * w[i];
-    accumulate(*it, s);
+  const double* const* a = open_.data();
+  const bool squared = pairing_ == Pairing::SquaredDifference;
+  // Each open origin's dot product with this sample over a chunk of grains, four origins a pass:
+  // four chains of adds overlap, where one chain of dependent adds an origin waited on the add's
+  // latency (at (0.9, 1e-3) that was 111-119 us a step: docs/performance.md).
+  const std::vector<double>& dot =
+      chunked_sums(n_, kGrainChunk, m, threads, sums_, [&](std::size_t lo, std::size_t hi, double* out) {
+        std::size_t o = 0;
+        if (squared) {
+          for (; o < m; ++o) {
+            double s = 0.0;
+            for (std::size_t i = lo; i < hi; ++i) s += (w[i] - a[o][i]) * (w[i] - a[o][i]);
+            out[o] = s;
+          }
+          return;
+        }
+        for (; o + 4 <= m; o += 4) {
+          const double *a0 = a[o], *a1 = a[o + 1], *a2 = a[o + 2], *a3 = a[o + 3];
+          double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+          for (std::size_t i = lo; i < hi; ++i) {
+            s0 += a0[i] * w[i];
+            s1 += a1[i] * w[i];
+            s2 += a2[i] * w[i];
+            s3 += a3[i] * w[i];
+          }
+          out[o] = s0, out[o + 1] = s1, out[o + 2] = s2, out[o + 3] = s3;
+        }
+        for (; o < m; ++o) {
+          double s = 0.0;
+          for (std::size_t i = lo; i < hi; ++i) s += a[o][i] * w[i];
+          out[o] = s;
+        }
+      });
+  for (std::size_t o = 0; o < m; ++o) {
+    const Origin& org = active_[o];
+    Group& grp = groups_[org.sample / origin_every_ / group_size_];
+    grp.c[samples_ - org.sample] += dot[o];
+    grp.count[samples_ - org.sample] += 1.0;
   }
   while (!active_.empty() && samples_ - active_.front().sample >= max_lag_) active_.pop_front();
   ++samples_;

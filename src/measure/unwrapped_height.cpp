@@ -4,8 +4,11 @@
 
 namespace grainflow {
 
-void UnwrappedHeight::add(const std::uint32_t* id, const double* y, std::size_t n, double ly) {
-  for (std::size_t k = 0; k < n; ++k) {
+void UnwrappedHeight::add(const std::uint32_t* id, const double* y, std::size_t n, double ly, int threads) {
+  // each grain's own sums: slots of different ids, so any split gives the same bits
+  const auto grains = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long k = 0; k < grains; ++k) {
     const double eta = y[k] / ly;
     if (have_previous_) {
       double d = eta - eta_prev_[id[k]];

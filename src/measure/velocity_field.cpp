@@ -6,9 +6,14 @@
 #include <numbers>
 #include <unsupported/Eigen/FFT>
 
+#include "grainflow/core/parallel.hpp"
+
 namespace grainflow {
 
 namespace {
+
+// the correlations' rows are summed in chunks of this many rows
+constexpr std::size_t kRowChunk = 4;
 
 long wrapped(long i, std::size_t n) {
   const long m = static_cast<long>(n);
@@ -50,7 +55,7 @@ struct Grid {
 
 std::size_t field_cells(double l) { return std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(l / 2.0))); }
 
-FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny) {
+FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny, int threads) {
   // the cell with its images above (x + shift, y + ly) and below (x - shift, y - ly), on rows
   // -1 .. 2 ny (stored from 0): lags in y up to ny/2 then cross the shifted boundary as the
   // minimum image of a pair does, and the cells next to the boundary get every grain near them
@@ -63,22 +68,33 @@ FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::
       g.add((f.x[i] + k * f.shift) / hx, yk / hy + 1.0, f.ux[i], f.uy[i]);
     }
   g.to_means();
+  // the lag products of the cell's own rows 1 .. ny, in fixed chunks of rows added in order
+  // (core/parallel.hpp): [cyy_x, its counts, cxx_y, its counts] at each lag
+  const std::size_t lx_lags = nx / 2 + 1, ly_lags = ny / 2 + 1;
+  ChunkSums scratch;
+  const std::vector<double>& s = chunked_sums(
+      ny, kRowChunk, 2 * (lx_lags + ly_lags), threads, scratch, [&](std::size_t lo, std::size_t hi, double* out) {
+        double *cyy = out, *cyy_n = out + lx_lags, *cxx = out + 2 * lx_lags, *cxx_n = cxx + ly_lags;
+        for (std::size_t j = lo + 1; j <= hi; ++j)
+          for (std::size_t i = 0; i < nx; ++i) {
+            const std::size_t a = j * nx + i;
+            if (g.w[a] <= 0.0) continue;
+            for (std::size_t l = 0; l < lx_lags; ++l) {
+              const std::size_t b = j * nx + (i + l) % nx;
+              if (g.w[b] > 0.0) cyy[l] += g.uy[a] * g.uy[b], cyy_n[l] += 1.0;
+            }
+            for (std::size_t l = 0; l < ly_lags; ++l) {
+              const std::size_t b = (j + l) * nx + i;
+              if (g.w[b] > 0.0) cxx[l] += g.ux[a] * g.ux[b], cxx_n[l] += 1.0;
+            }
+          }
+      });
   FieldCorrelations c;
-  c.cyy_x.assign(nx / 2 + 1, 0.0), c.cyy_x_count.assign(nx / 2 + 1, 0.0);
-  c.cxx_y.assign(ny / 2 + 1, 0.0), c.cxx_y_count.assign(ny / 2 + 1, 0.0);
-  for (std::size_t j = 1; j <= ny; ++j)  // the cell's own rows
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t a = j * nx + i;
-      if (g.w[a] <= 0.0) continue;
-      for (std::size_t l = 0; l <= nx / 2; ++l) {
-        const std::size_t b = j * nx + (i + l) % nx;
-        if (g.w[b] > 0.0) c.cyy_x[l] += g.uy[a] * g.uy[b], c.cyy_x_count[l] += 1.0;
-      }
-      for (std::size_t l = 0; l <= ny / 2; ++l) {
-        const std::size_t b = (j + l) * nx + i;
-        if (g.w[b] > 0.0) c.cxx_y[l] += g.ux[a] * g.ux[b], c.cxx_y_count[l] += 1.0;
-      }
-    }
+  c.cyy_x.assign(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(lx_lags));
+  c.cyy_x_count.assign(s.begin() + static_cast<std::ptrdiff_t>(lx_lags), s.begin() + static_cast<std::ptrdiff_t>(2 * lx_lags));
+  c.cxx_y.assign(s.begin() + static_cast<std::ptrdiff_t>(2 * lx_lags),
+                 s.begin() + static_cast<std::ptrdiff_t>(2 * lx_lags + ly_lags));
+  c.cxx_y_count.assign(s.begin() + static_cast<std::ptrdiff_t>(2 * lx_lags + ly_lags), s.end());
   return c;
 }
 

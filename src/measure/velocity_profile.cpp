@@ -5,12 +5,19 @@
 
 namespace grainflow {
 
-void VelocityProfile::accumulate(const Particles& p, double ly) {
+void VelocityProfile::accumulate(const Particles& p, double ly, int threads, ChunkSums& scratch) {
   const std::size_t nb = sum_.size();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto b = std::min(nb - 1, static_cast<std::size_t>(p.y[i] / ly * static_cast<double>(nb)));
-    sum_[b] += p.vx[i];
-    count_[b] += 1.0;
+  const std::vector<double>& s =
+      chunked_sums(p.size(), kGrainChunk, 2 * nb, threads, scratch, [&](std::size_t lo, std::size_t hi, double* out) {
+        for (std::size_t i = lo; i < hi; ++i) {
+          const auto b = std::min(nb - 1, static_cast<std::size_t>(p.y[i] / ly * static_cast<double>(nb)));
+          out[b] += p.vx[i];
+          out[nb + b] += 1.0;
+        }
+      });
+  for (std::size_t b = 0; b < nb; ++b) {
+    sum_[b] += s[b];
+    count_[b] += s[nb + b];
   }
 }
 

@@ -54,39 +54,11 @@ void VerletList::finish_rows(const std::vector<std::uint32_t>& count,
     for (long long i = 0; i < rows; ++i)
       std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
   }
-  // The transposed index by counting sort on the partner, pair order ascending within a
-  // column: thread t counts the partners of its contiguous range of pairs, and its pairs of
-  // column j go after the lower threads' (the same order as one pass over all pairs).
-  const std::size_t n_pairs = partner.size();
-  column_counts_.assign(static_cast<std::size_t>(t_count) * (n + 1), 0);
-  col_start.assign(n + 1, 0);
-  col_pair.resize(n_pairs);
-#pragma omp parallel num_threads(t_count)
-  {
-    // the team the runtime gave (it may be smaller than asked)
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    std::uint32_t* mine = column_counts_.data() + t * (n + 1);
-    const Block range = static_block(n_pairs, t, team);
-    for (std::size_t k = range.lo; k < range.hi; ++k) ++mine[partner[k]];
-#pragma omp barrier
-#pragma omp single
-    {
-      // column j starts after every column before it; within it, thread t after threads < t
-      std::uint32_t at = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        col_start[j] = at;
-        for (std::size_t u = 0; u < team; ++u) {
-          std::uint32_t& c = column_counts_[u * (n + 1) + j];
-          const std::uint32_t here = c;
-          c = at;
-          at += here;
-        }
-      }
-      col_start[n] = at;
-    }
-    for (std::size_t k = range.lo; k < range.hi; ++k) col_pair[mine[partner[k]]++] = static_cast<std::uint32_t>(k);
-  }
+  // The transposed index: the pairs by partner, pair order ascending within a column (a stable
+  // counting sort: core/counting_sort.hpp)
+  columns_.sort(partner.data(), partner.size(), n, t_count);
+  col_start.swap(columns_.start);  // the sort's buffers take the old index, to be reused
+  col_pair.swap(columns_.order);
 }
 
 void VerletList::build_brute_force(const Particles& p, const LeesEdwardsBox& box, double skin) {
@@ -121,18 +93,15 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   };
   auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
 
-  // bin the particles (counting sort by cell)
+  // bin the particles (a counting sort by cell: core/counting_sort.hpp)
   const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-  std::vector<std::uint32_t> cell_of(n), cell_start(n_cells + 1, 0), cell_members(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of[i] = static_cast<std::uint32_t>(row_of(p.y[i]) * nx + column_of(p.x[i]));
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < n_cells; ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  cell_of_.resize(n);
+  const auto grains = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long i = 0; i < grains; ++i)
+    cell_of_[i] = static_cast<std::uint32_t>(row_of(p.y[i]) * nx + column_of(p.x[i]));
+  cells_.sort(cell_of_.data(), n, n_cells, threads);
+  const std::vector<std::uint32_t>&cell_of = cell_of_, &cell_start = cells_.start, &cell_members = cells_.order;
 
   // the partners j > i in reach of particle i among the members of cells [lo, hi] (adjacent
   // cells of one row), appended to out; a branch-free compaction (the tests are random: a

@@ -10,7 +10,7 @@ DefinitionReadings::DefinitionReadings(const Simulation& sim, const MeasurementP
     : steps_per_sample_(plan.steps_per_sample), P_(sim.params().pressure.target), gd_(sim.box().shear_rate()) {}
 
 void DefinitionReadings::sample(const Simulation& sim) {
-  const DefinitionSample alt = definition_sample(sim, kLayerBins);
+  const DefinitionSample alt = definition_sample(sim, kLayerBins, sums_);
   F_once_.push_back(alt.fy_once / P_);
   F_magnitude_.push_back(alt.f_magnitude / P_);
   F_normal_.push_back(alt.f_normal / P_);

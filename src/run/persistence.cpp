@@ -1,6 +1,7 @@
 #include "grainflow/run/persistence.hpp"
 
 #include "grainflow/measure/mean_error.hpp"
+#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -13,8 +14,11 @@ Persistence::Persistence(const Simulation& sim, const MeasurementPlan& plan)
 
 void Persistence::sample(const Simulation& sim) {
   const Particles& p = sim.particles();
-  for (std::size_t k = 0; k < p.size(); ++k) vy_by_id_[p.id[k]] = p.vy[k];  // follow grains, not slots
-  psi_.add(vy_by_id_);
+  const int threads = measurement_threads(sim);
+  const auto n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long k = 0; k < n; ++k) vy_by_id_[p.id[k]] = p.vy[k];  // follow grains, not slots
+  psi_.add(vy_by_id_, threads);
 }
 
 std::size_t Persistence::first_group(const SteadyWindow& window) const {

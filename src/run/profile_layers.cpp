@@ -6,6 +6,7 @@
 
 #include "grainflow/measure/mean_error.hpp"
 #include "grainflow/sim/layer_profile.hpp"
+#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -59,10 +60,10 @@ ProfileLayers::ProfileLayers(const Simulation& sim, const MeasurementPlan& plan)
 void ProfileLayers::sample(const Simulation& sim) {
   const std::size_t c = samples_ / plan_.samples_per_chunk;
   if (c >= chunks_.size()) chunks_.emplace_back(plan_.profile_bins);
-  chunks_[c].accumulate(sim.particles(), sim.box().ly());
+  chunks_[c].accumulate(sim.particles(), sim.box().ly(), measurement_threads(sim), sums_);
   ++samples_;
   // sigma_xy of kLayerBins layers (sim/layer_profile.hpp)
-  const LayerProfile L = layer_profile(sim, kLayerBins);
+  const LayerProfile L = layer_profile(sim, kLayerBins, sums_);
   for (std::size_t b = 0; b < kLayerBins; ++b) layer_sxy_.push_back(L.sxy(b) / P_);
 }
 

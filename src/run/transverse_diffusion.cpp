@@ -5,6 +5,7 @@
 
 #include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/run/observable_estimate.hpp"
+#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -45,8 +46,8 @@ void TransverseDiffusion::sample(const Simulation& sim) {
   steps_seen_ += steps_per_sample_;
   if (msd_.samples() == 0) first_sample_step_ = steps_seen_;
   const Particles& p = sim.particles();
-  height_.add(p.id.data(), p.y.data(), p.size(), sim.box().ly());
-  msd_.add(height_.displacement());
+  height_.add(p.id.data(), p.y.data(), p.size(), sim.box().ly(), measurement_threads(sim));
+  msd_.add(height_.displacement(), measurement_threads(sim));
 }
 
 void TransverseDiffusion::report(const SteadyWindow& window, nlohmann::json& record) const {

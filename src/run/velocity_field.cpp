@@ -8,6 +8,7 @@
 #include "grainflow/measure/velocity_field.hpp"
 #include "grainflow/run/finite_size.hpp"
 #include "grainflow/run/observable_estimate.hpp"
+#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -41,7 +42,9 @@ void VelocityField::sample(const Simulation& sim) {
   ux_.resize(p.size());
   uy_.resize(p.size());
   const double y_mid = 0.5 * box.ly();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static) num_threads(measurement_threads(sim))
+  for (long long i = 0; i < n; ++i) {
     ux_[i] = p.vx[i] - gd_ * (p.y[i] - y_mid);
     uy_[i] = p.vy[i];
   }
@@ -51,7 +54,7 @@ void VelocityField::sample(const Simulation& sim) {
     groups_.back().first_step = steps_seen_;
   }
   Group& g = groups_.back();
-  const FieldCorrelations c = field_correlations(f, nx_, ny_);
+  const FieldCorrelations c = field_correlations(f, nx_, ny_, measurement_threads(sim));
   add_to(g.cyy_x, c.cyy_x), add_to(g.cyy_x_count, c.cyy_x_count);
   add_to(g.cxx_y, c.cxx_y), add_to(g.cxx_y_count, c.cxx_y_count);
   add_to(g.energy, energy_shells(f, nx_, ny_, shells_));

@@ -51,6 +51,7 @@ SimParams sim_params(const ShearRunSpec& spec) {
   params.skin = spec.skin;
   params.threads = spec.threads;
   params.min_grains_per_thread = spec.min_grains_per_thread;
+  params.min_grains_per_measurement_thread = spec.min_grains_per_measurement_thread;
   params.mean_flow_follows_height = !spec.positions_only_rescale;
   return params;
 }

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "grainflow/contact/contact_force.hpp"
+#include "grainflow/core/counting_sort.hpp"
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/parallel.hpp"
 #include "grainflow/core/scalar_loop.hpp"
@@ -97,7 +98,7 @@ void Simulation::sort_grains() {
   const double reach = list_reach(p_, params_.skin);
   const int nx = std::max(1, static_cast<int>(box_.lx() / reach));
   const int ny = std::max(1, static_cast<int>(box_.ly() / reach));
-  std::vector<std::uint32_t> key(n), order(n), new_of_old(n);
+  std::vector<std::uint32_t> key(n), new_of_old(n);
   const auto grains = static_cast<long long>(n);
 #pragma omp parallel for schedule(static) num_threads(params_.threads)
   for (long long i = 0; i < grains; ++i) {
@@ -106,9 +107,12 @@ void Simulation::sort_grains() {
     // serpentine rows keep the end of one row next to the start of the next
     key[i] = static_cast<std::uint32_t>(cy * nx + (cy % 2 == 0 ? cx : nx - 1 - cx));
   }
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+  // the grains by key, ties in slot order (a stable counting sort: core/counting_sort.hpp)
+  CountingSort by_key;
+  by_key.sort(key.data(), n, static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), params_.threads);
+  const std::vector<std::uint32_t>& order = by_key.order;
+#pragma omp parallel for schedule(static) num_threads(params_.threads)
+  for (long long k = 0; k < grains; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
 
   // springs keyed by the grains' new slots
   std::vector<std::uint32_t> a, b;
@@ -121,7 +125,7 @@ void Simulation::sort_grains() {
       if (!history_.roll.empty()) roll.push_back(history_.roll[k]);
     }
   p_.permute(order, params_.threads);
-  KeyedHistory keyed = keyed_history(n, a, b, xi, roll);
+  KeyedHistory keyed = keyed_history(n, a, b, xi, roll, params_.threads);
   list_.row_start = std::move(keyed.rows);
   list_.partner = std::move(keyed.cols);
   history_ = std::move(keyed.history);

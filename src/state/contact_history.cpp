@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "grainflow/core/counting_sort.hpp"
+
 namespace grainflow {
 
 void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows, const std::vector<std::uint32_t>& old_cols,
@@ -36,32 +38,37 @@ void ContactHistory::carry_over(const std::vector<std::uint32_t>& old_rows, cons
 }
 
 KeyedHistory keyed_history(std::size_t n, const std::vector<std::uint32_t>& pi, const std::vector<std::uint32_t>& pj,
-                           const std::vector<double>& xi, const std::vector<double>& roll) {
-  struct Entry {
-    std::uint32_t i, j;
-    double xi, roll;
-  };
+                           const std::vector<double>& xi, const std::vector<double>& roll, int threads) {
   if (!roll.empty() && roll.size() != xi.size()) throw std::out_of_range("contact history: rolling springs' count");
-  std::vector<Entry> e(pi.size());
-  for (std::size_t k = 0; k < e.size(); ++k) {
+  const std::size_t m = pi.size();
+  std::vector<std::uint32_t> lo(m), hi(m);
+  for (std::size_t k = 0; k < m; ++k) {
     if (pi[k] >= n || pj[k] >= n || pi[k] == pj[k]) throw std::out_of_range("contact history: bad pair index");
-    // the rolling spring changes sign with the pair's order (R* (omega_i - omega_j))
-    const double r = roll.empty() ? 0.0 : (pi[k] < pj[k] ? roll[k] : -roll[k]);
-    e[k] = {std::min(pi[k], pj[k]), std::max(pi[k], pj[k]), xi[k], r};
+    lo[k] = std::min(pi[k], pj[k]);
+    hi[k] = std::max(pi[k], pj[k]);
   }
-  std::sort(e.begin(), e.end(), [](const Entry& a, const Entry& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  // the springs by row (the lower grain: a counting sort, core/counting_sort.hpp), then each
+  // row by partner
+  CountingSort by_row;
+  by_row.sort(lo.data(), m, n, threads);
   KeyedHistory out;
-  out.rows.assign(n + 1, 0);
-  out.cols.resize(e.size());
-  out.history.xi.resize(e.size());
-  out.history.roll.resize(roll.empty() ? 0 : e.size());
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    ++out.rows[e[k].i + 1];
-    out.cols[k] = e[k].j;
-    out.history.xi[k] = e[k].xi;
-    if (!roll.empty()) out.history.roll[k] = e[k].roll;
+  out.rows = by_row.start;
+  out.cols.resize(m);
+  out.history.xi.resize(m);
+  out.history.roll.resize(roll.empty() ? 0 : m);
+  const auto rows = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long r = 0; r < rows; ++r) {
+    const auto first = by_row.order.begin() + by_row.start[r], last = by_row.order.begin() + by_row.start[r + 1];
+    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return hi[a] < hi[b]; });
+    for (auto it = first; it != last; ++it) {
+      const std::size_t at = static_cast<std::size_t>(it - by_row.order.begin()), k = *it;
+      out.cols[at] = hi[k];
+      out.history.xi[at] = xi[k];
+      // the rolling spring changes sign with the pair's order (R* (omega_i - omega_j))
+      if (!roll.empty()) out.history.roll[at] = pi[k] < pj[k] ? roll[k] : -roll[k];
+    }
   }
-  for (std::size_t i = 0; i < n; ++i) out.rows[i + 1] += out.rows[i];
   return out;
 }
 

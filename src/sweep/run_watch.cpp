@@ -93,6 +93,42 @@ std::optional<std::string> RunWatch::first_rate(Clock::time_point now) {
   return std::string(buf);
 }
 
+std::optional<std::string> RunWatch::phase_rate(Clock::time_point now) {
+  if (counters_.runs_done.load(std::memory_order_relaxed) > 0) return std::nullopt;  // the first run's phases
+  const auto shear_max = static_cast<double>(counters_.shear_steps_max.load(std::memory_order_relaxed));
+  const bool shearing = shear_max > 0.0;
+  PhaseMark& mark = shearing ? shear_ : preparation_;
+  const double steps = static_cast<double>(shearing ? counters_.shear_steps.load(std::memory_order_relaxed)
+                                                    : counters_.preparation_steps.load(std::memory_order_relaxed));
+  if (mark.reported) return std::nullopt;
+  if (!mark.t) {
+    // preparing: once the gas is packed; shearing: from the first moment seen
+    if (shearing || (cost_.preparation_steps > 0.0 && steps >= kSettledPreparation * cost_.preparation_steps)) {
+      mark.t = now;
+      mark.steps = steps;
+    }
+    return std::nullopt;
+  }
+  const double dt = std::chrono::duration<double>(now - *mark.t).count();
+  if (dt < first_steps_s_ || steps <= mark.steps) return std::nullopt;
+  mark.reported = true;
+  const double rate = cost_.n * (steps - mark.steps) / dt;
+  char buf[240];
+  if (shearing) {
+    std::snprintf(buf, sizeof buf,
+                  "shear: %.3g particle-steps/s over its first %.1f s: predicted shear time %s (%s for the rest)", rate,
+                  dt, human_duration(cost_.n * shear_max / rate).c_str(),
+                  human_duration(cost_.n * std::max(0.0, shear_max - steps) / rate).c_str());
+  } else {
+    const double rest = cost_.n * std::max(0.0, cost_.preparation_steps - steps) / rate;
+    const double so_far = std::chrono::duration<double>(now - t_start_).count();
+    std::snprintf(buf, sizeof buf,
+                  "preparation: %.3g particle-steps/s once packed: predicted preparation time %s (%s for the rest)",
+                  rate, human_duration(so_far + rest).c_str(), human_duration(rest).c_str());
+  }
+  return std::string(buf);
+}
+
 std::string RunWatch::progress_line(Clock::time_point now) {
   const double rate = rate_now(now);
   const double elapsed = std::chrono::duration<double>(now - t_start_).count();

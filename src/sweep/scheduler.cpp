@@ -193,10 +193,12 @@ SweepReport run_sweep(const SweepSpec& sweep, const SweepOptions& opt) {
     // each running job, once: the wall time predicted from the rate of its first steps
     for (const SweepJob* j : running)
       if (auto w = watches.find(j); w != watches.end())
-        if (auto line = w->second->first_rate(std::chrono::steady_clock::now())) {
-          if (tty && opt.progress) std::fprintf(stderr, "\r\033[K");
-          say(describe(*j) + ": " + *line);
-        }
+        for (auto line : {w->second->first_rate(std::chrono::steady_clock::now()),
+                          w->second->phase_rate(std::chrono::steady_clock::now())})
+          if (line) {
+            if (tty && opt.progress) std::fprintf(stderr, "\r\033[K");
+            say(describe(*j) + ": " + *line);
+          }
     // each running job's fraction, every second (the first one seen is where a resumed job started)
     for (const SweepJob* j : running) {
       const std::size_t index = static_cast<std::size_t>(j - queue_base);

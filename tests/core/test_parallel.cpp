@@ -56,6 +56,28 @@ TEST(Parallel, ChunkedSumAddsFixedChunksInOrder) {
   EXPECT_EQ(three, expected);
 }
 
+// The run-time width form: each chunk's sums of several quantities, added in chunk order, are
+// the same bits on 1 and 3 threads and equal the sums of the chunks done one after another.
+TEST(Parallel, ChunkedSumsOfAnyWidthAddFixedChunksInOrder) {
+  std::vector<double> v(5000);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 1.0 / static_cast<double>(i + 1);
+  auto body = [&](std::size_t lo, std::size_t hi, double* out) {
+    for (std::size_t i = lo; i < hi; ++i) out[i % 3] += v[i];
+  };
+  ChunkSums scratch;
+  const std::vector<double> one = chunked_sums(v.size(), 512, 3, 1, scratch, body);
+  const std::vector<double> three = chunked_sums(v.size(), 512, 3, 3, scratch, body);
+  std::vector<double> expected(3, 0.0);
+  for (std::size_t c = 0; c < 10; ++c) {
+    std::vector<double> s(3, 0.0);
+    for (std::size_t i = c * 512; i < std::min<std::size_t>(v.size(), (c + 1) * 512); ++i) s[i % 3] += v[i];
+    for (std::size_t m = 0; m < 3; ++m) expected[m] += s[m];
+  }
+  EXPECT_EQ(one, expected);
+  EXPECT_EQ(three, expected);
+  EXPECT_EQ(scratch.partials.size(), 30u);  // 10 chunks x 3 sums
+}
+
 // Every chunk is run exactly once, whichever thread claims it: for teams the size of the
 // split, smaller than it (a block with no owner is taken by the others), and larger.
 TEST(Parallel, ChunkClaimsRunEveryChunkExactlyOnce) {

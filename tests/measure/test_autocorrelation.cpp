@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "grainflow/core/random.hpp"
@@ -65,31 +66,39 @@ TEST(PersistenceTime, PureExponentialLosesOnlyTheCutTail) {
   EXPECT_NEAR(pt.psi_time, 1.0 - std::exp(-5.0 * pt.psi_time), 1e-4);
 }
 
-// The dot products run several origins a pass over the grains; each must keep the order of a
-// plain sum over the grains, bit for bit, whatever the number of open origins (up to 7 here:
-// one block of four and three left over).
-TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATime) {
-  const std::size_t grains = 1001, max_lag = 12, every = 2;
+// The dot products run several origins a pass over a chunk of grains; each must be the plain
+// sum over each chunk's grains in order, the chunks added in order, bit for bit, whatever the
+// number of open origins (up to 7 here: one block of four and three left over) and of threads.
+TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATimeOnAnyNumberOfThreads) {
+  const std::size_t grains = 1001, max_lag = 12, every = 2;  // two chunks of grains: 512 and 489
   Random rng(5);
   std::vector<std::vector<double>> series(60, std::vector<double>(grains));
   for (auto& s : series)
     for (auto& x : s) x = gaussian(rng);
-  Autocorrelation ac(grains, max_lag, every, 1000);  // one group: its sums are the ones below
-  for (const auto& s : series) ac.add(s);
   // the reference: each origin t0 (every `every` samples) at each lag up to max_lag, the plain
-  // sum over the grains in order, added in the order add() meets them (time, then origin)
+  // sum over each chunk's grains in order, the chunks in order, added in the order add() meets
+  // them (time, then origin)
   std::vector<double> c(max_lag + 1, 0.0), count(max_lag + 1, 0.0);
   for (std::size_t t = 0; t < series.size(); ++t)
     for (std::size_t t0 = 0; t0 <= t; t0 += every) {
       const std::size_t lag = t - t0;
       if (lag > max_lag) continue;
       double s = 0.0;
-      for (std::size_t i = 0; i < grains; ++i) s += series[t0][i] * series[t][i];
+      for (std::size_t lo = 0; lo < grains; lo += kGrainChunk) {
+        double chunk = 0.0;
+        for (std::size_t i = lo; i < std::min(grains, lo + kGrainChunk); ++i) chunk += series[t0][i] * series[t][i];
+        s += chunk;
+      }
       c[lag] += s;
       count[lag] += 1.0;
     }
-  const std::vector<double> psi = ac.psi(0, ac.groups());
-  ASSERT_EQ(psi.size(), max_lag + 1);
   const double c0 = c[0] / count[0];
-  for (std::size_t l = 0; l <= max_lag; ++l) EXPECT_EQ(psi[l], c[l] / count[l] / c0) << l;
+  for (int threads : {1, 2, 3}) {
+    Autocorrelation ac(grains, max_lag, every, 1000);  // one group: its sums are the ones above
+    for (const auto& s : series) ac.add(s, threads);
+    const std::vector<double> psi = ac.psi(0, ac.groups());
+    ASSERT_EQ(psi.size(), max_lag + 1);
+    for (std::size_t l = 0; l <= max_lag; ++l)
+      EXPECT_EQ(psi[l], c[l] / count[l] / c0) << "lag " << l << ", " << threads << " threads";
+  }
 }

@@ -33,3 +33,31 @@ TEST(ThreadDeterminism, OneTwoAndThreeThreadsGiveTheSameTrajectory) {
     EXPECT_EQ(a.omega, b.omega) << threads << " threads";
   }
 }
+
+// The measurement is threaded too (issue 32): its sums run over fixed chunks of grains, pairs or
+// grid rows, added in chunk order, and its histograms fill one per thread (whole counts), so a
+// record reads the same on 1, 2 and 3 threads, bit for bit: every observable with its error, the
+// PDFs, psi, the layers, the velocity field, the diffusion and every series behind them.
+TEST(ThreadDeterminism, ARunsRecordIsTheSameOnOneTwoAndThreeThreads) {
+  auto record = [](int threads) {
+    ShearRunSpec s;
+    s.inertial_number = 0.3;
+    s.n = 1200;
+    s.strain = 3.0;
+    s.threads = threads;
+    s.min_grains_per_thread = 1;
+    s.min_grains_per_measurement_thread = 1;  // the measurement threaded too
+    s.seed = 5;
+    return run_shear(s);
+  };
+  const nlohmann::json a = record(1);
+  ASSERT_TRUE(a["observables"]["vortex_size"].contains("value"));
+  ASSERT_GT(a["psi"]["psi"].size(), 10u);
+  for (int threads : {2, 3}) {
+    const nlohmann::json b = record(threads);
+    for (const char* k : {"observables", "pdfs", "psi", "layers", "velocity_profile", "velocity_field",
+                          "transverse_diffusion", "beta_definitions", "series", "steady_state", "homogeneity",
+                          "finite_size"})
+      EXPECT_EQ(a[k], b[k]) << k << " on " << threads << " threads";
+  }
+}

@@ -53,6 +53,41 @@ TEST(RunWatch, FirstRateIsReportedOnceAfterTheFirstStepsAndPredictsTheWholeRun) 
   EXPECT_FALSE(w.first_rate(at(t0, 5.0)));  // once only
 }
 
+// Issue 32: the first second's rate is the loose gas's; each phase's own prediction waits for
+// its settled rate: the preparation's from 5% of its predicted steps, the shear's from its start.
+TEST(RunWatch, EachPhaseIsPredictedOnceAtItsOwnSettledRate) {
+  const ShearRunSpec s = spec_of(1000);
+  const RunCostPrediction c = predict_run_cost(s);
+  RunCounters counters;
+  RunWatch w(s, counters, 1.0);
+  const auto t0 = Clock::now();
+  const auto settled = static_cast<std::int64_t>(RunWatch::kSettledPreparation * c.preparation_steps) + 1;
+  counters.preparation_steps = settled - 2;
+  EXPECT_FALSE(w.phase_rate(at(t0, 0.5)));  // still the gas: no mark yet
+  counters.preparation_steps = settled;
+  EXPECT_FALSE(w.phase_rate(at(t0, 1.0)));  // the mark
+  counters.preparation_steps = settled + 500;
+  EXPECT_FALSE(w.phase_rate(at(t0, 1.5)));  // half a second of packed steps
+  counters.preparation_steps = settled + 1000;  // 1000 steps of 1000 grains in 1 s: 1e6 particle-steps/s
+  const auto prep = w.phase_rate(at(t0, 2.0));
+  ASSERT_TRUE(prep);
+  const double rest = 1000.0 * (c.preparation_steps - static_cast<double>(settled + 1000)) / 1e6;
+  EXPECT_NE(prep->find("preparation: 1e+06 particle-steps/s once packed"), std::string::npos) << *prep;
+  EXPECT_NE(prep->find("(" + human_duration(rest) + " for the rest)"), std::string::npos) << *prep;
+  EXPECT_FALSE(w.phase_rate(at(t0, 3.0)));  // once a phase
+  counters.shear_steps_max = 20000;         // shearing, resumed at step 4000
+  counters.shear_steps = 4000;
+  EXPECT_FALSE(w.phase_rate(at(t0, 4.0)));  // the mark
+  counters.shear_steps = 6000;  // 2000 steps of 1000 grains in 2 s
+  const auto shear = w.phase_rate(at(t0, 6.0));
+  ASSERT_TRUE(shear);
+  EXPECT_NE(shear->find("shear: 1e+06 particle-steps/s over its first 2.0 s: predicted shear time " +
+                        human_duration(20.0) + " (" + human_duration(14.0) + " for the rest)"),
+            std::string::npos)
+      << *shear;
+  EXPECT_FALSE(w.phase_rate(at(t0, 9.0)));
+}
+
 TEST(RunWatch, WorkLeftFollowsThePhaseAndTheReplicas) {
   const ShearRunSpec s = spec_of(100, 2);
   const RunCostPrediction c = predict_run_cost(s);

@@ -107,4 +107,28 @@ std::array<double, M> chunked_sum(std::size_t n, std::size_t chunk, int threads,
   return sum_in_order(partials);
 }
 
+// The same for `width` sums known only at run time (a histogram's bins, one dot product per
+// open origin): range_body(lo, hi, out) adds the chunk's sums into out[0, width), which starts
+// at zero. Returns the chunk sums added in chunk order, in `scratch` (caller-owned: the
+// measurement samples often, and would otherwise allocate at every sample).
+struct ChunkSums {
+  std::vector<double> partials, total;
+};
+template <class RangeBody>
+const std::vector<double>& chunked_sums(std::size_t n, std::size_t chunk, std::size_t width, int threads,
+                                        ChunkSums& scratch, RangeBody&& range_body) {
+  const std::size_t chunks = chunk_count(n, chunk);
+  scratch.partials.assign(chunks * width, 0.0);
+  const long long nchunks = static_cast<long long>(chunks);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long c = 0; c < nchunks; ++c) {
+    const Block b = chunk_block(static_cast<std::size_t>(c), n, chunk);
+    range_body(b.lo, b.hi, scratch.partials.data() + static_cast<std::size_t>(c) * width);
+  }
+  scratch.total.assign(width, 0.0);
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (std::size_t m = 0; m < width; ++m) scratch.total[m] += scratch.partials[c * width + m];
+  return scratch.total;
+}
+
 }  // namespace grainflow

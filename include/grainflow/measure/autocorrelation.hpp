@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "grainflow/core/parallel.hpp"
+
 namespace grainflow {
 
 class Autocorrelation {
@@ -19,8 +21,10 @@ class Autocorrelation {
   Autocorrelation(std::size_t grains, std::size_t max_lag, std::size_t origin_every, std::size_t group_size,
                   Pairing pairing = Pairing::Product);
 
-  // one sample of all grains' velocities, indexed by grain id; samples are dt_sample apart
-  void add(const std::vector<double>& v);
+  // one sample of all grains' velocities, indexed by grain id; samples are dt_sample apart. The
+  // dot products run on `threads` threads in fixed chunks of grains, added in chunk order: the
+  // same bits on any number of threads (core/parallel.hpp)
+  void add(const std::vector<double>& v, int threads = 1);
 
   std::size_t samples() const { return samples_; }
   std::size_t max_lag() const { return max_lag_; }
@@ -58,6 +62,8 @@ class Autocorrelation {
   std::size_t samples_ = 0;
   std::deque<Origin> active_;
   std::vector<Group> groups_;
+  std::vector<const double*> open_;  // scratch of add(): the open origins' samples
+  ChunkSums sums_;
 };
 
 // Persistence time Psi = integral of psi over [0, c Psi], solved by fixed-point iteration

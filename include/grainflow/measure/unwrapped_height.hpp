@@ -16,7 +16,7 @@ class UnwrappedHeight {
  public:
   explicit UnwrappedHeight(std::size_t grains) : eta_prev_(grains, 0.0), Y_(grains, 0.0) {}
   // one sample: heights y[k] of the grains with identities id[k], in a cell of height ly
-  void add(const std::uint32_t* id, const double* y, std::size_t n, double ly);
+  void add(const std::uint32_t* id, const double* y, std::size_t n, double ly, int threads = 1);
   // each grain's displacement since the first sample, by identity [length]
   const std::vector<double>& displacement() const { return Y_; }
 

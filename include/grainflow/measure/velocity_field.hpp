@@ -31,7 +31,7 @@ std::size_t field_cells(double l);
 struct FieldCorrelations {
   std::vector<double> cyy_x, cyy_x_count, cxx_y, cxx_y_count;
 };
-FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny);
+FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny, int threads = 1);
 
 // E(k) in shells of width dk = 2 pi / max(lx, ly) of |k|: sum over the modes of a shell of
 // (|U_x(k)|^2 + |U_y(k)|^2) / (nx ny)^2, of the sheared-frame grid's cell means; the sum over

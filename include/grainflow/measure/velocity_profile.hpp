@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/state/particles.hpp"
 
 namespace grainflow {
@@ -13,7 +14,13 @@ class VelocityProfile {
  public:
   explicit VelocityProfile(std::size_t bins = 10) : sum_(bins, 0.0), count_(bins, 0.0) {}
 
-  void accumulate(const Particles& p, double ly);
+  // adds one state's grains; on `threads` threads with `scratch` for the chunk sums (the same
+  // bits on any number of threads: core/parallel.hpp)
+  void accumulate(const Particles& p, double ly, int threads, ChunkSums& scratch);
+  void accumulate(const Particles& p, double ly) {
+    ChunkSums scratch;
+    accumulate(p, ly, 1, scratch);
+  }
   void merge(const VelocityProfile& other);  // same number of bins
   std::size_t bins() const { return sum_.size(); }
   std::vector<double> mean_vx() const;

@@ -3,6 +3,7 @@
 // minimum-image distance was below r_i + r_j + skin at the last build. A transposed index
 // lets each particle gather the forces of the pairs where it is the partner, in a fixed
 // order, so the force sum does not depend on the thread count.
+#include "grainflow/core/counting_sort.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -37,7 +38,9 @@ struct VerletList {
   // once they have grown (one vector a grain cost 10^4 allocations a build)
   std::vector<std::vector<std::uint32_t>> blocks_;
   std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> column_counts_;  // the transposed index's per-thread counts, then cursors
+  CountingSort columns_;  // the transposed index: the pairs by partner
+  CountingSort cells_;    // the build's binning: the grains by cell
+  std::vector<std::uint32_t> cell_of_;
 };
 
 // Largest pair reach 2 r_max + skin, and the check that the cell is wide enough for it.

@@ -1,6 +1,7 @@
 #pragma once
 // The readings of delta f and delta v that the paper's text leaves open (sim/definition_sample.hpp),
 // normalised as F and dv: f_y counted once, |f|, f_n, and v_y about its layer's mean.
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/run/measurement_part.hpp"
 #include "grainflow/run/measurement_plan.hpp"
 
@@ -21,6 +22,7 @@ class DefinitionReadings : public MeasurementPart {
   std::int64_t steps_per_sample_;
   double P_, gd_;
   std::vector<double> F_once_, F_magnitude_, F_normal_, dv_local_;
+  ChunkSums sums_;  // scratch of a sample on the run's threads
 };
 
 }  // namespace grainflow

@@ -42,6 +42,7 @@ class ProfileLayers : public MeasurementPart {
   std::size_t samples_ = 0;
   std::vector<VelocityProfile> chunks_;  // of plan_.samples_per_chunk samples each
   std::vector<double> layer_sxy_;        // sigma_xy / P of each layer at each sample, kLayerBins a sample
+  ChunkSums sums_;                       // scratch of a sample on the run's threads
 };
 
 }  // namespace grainflow

@@ -4,6 +4,7 @@
 // each is a standard deviation over the contacts or grains of that sample.
 #include <cstddef>
 
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 namespace grainflow {
@@ -15,7 +16,12 @@ struct DefinitionSample {
   double vy_local = 0.0;     // sd of v_y relative to the mean v_y of the grain's layer [d/t_i]
 };
 
-// `layers` layers of equal height in y for the local mean of v_y
-DefinitionSample definition_sample(const Simulation& sim, std::size_t layers);
+// `layers` layers of equal height in y for the local mean of v_y; on the simulation's threads,
+// with `scratch` for the chunk sums (the same bits on any number of threads)
+DefinitionSample definition_sample(const Simulation& sim, std::size_t layers, ChunkSums& scratch);
+inline DefinitionSample definition_sample(const Simulation& sim, std::size_t layers) {
+  ChunkSums scratch;
+  return definition_sample(sim, layers, scratch);
+}
 
 }  // namespace grainflow

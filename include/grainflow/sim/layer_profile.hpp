@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 namespace grainflow {
@@ -31,7 +32,12 @@ struct LayerProfile {
   double sxy(std::size_t b) const { return sxy_contact[b] + sxy_kinetic[b]; }
 };
 
-// The layers of the present state, in `bins` bins of y/Ly (bins >= 1).
-LayerProfile layer_profile(const Simulation& sim, std::size_t bins);
+// The layers of the present state, in `bins` bins of y/Ly (bins >= 1); on the simulation's
+// threads, with `scratch` for the chunk sums (the same bits on any number of threads)
+LayerProfile layer_profile(const Simulation& sim, std::size_t bins, ChunkSums& scratch);
+inline LayerProfile layer_profile(const Simulation& sim, std::size_t bins) {
+  ChunkSums scratch;
+  return layer_profile(sim, bins, scratch);
+}
 
 }  // namespace grainflow

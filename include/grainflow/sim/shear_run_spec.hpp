@@ -34,6 +34,7 @@ struct ShearRunSpec {
   int threads = 1;
   // see SimParams (its default, stated once); tests lower it to run small systems threaded
   std::size_t min_grains_per_thread = SimParams{}.min_grains_per_thread;
+  std::size_t min_grains_per_measurement_thread = SimParams{}.min_grains_per_measurement_thread;
   double steps_per_collision = 50.0;  // n_c
   double skin = 0.2;                  // [d]
   double restitution = 0.5;

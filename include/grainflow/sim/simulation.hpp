@@ -40,6 +40,9 @@ struct SimParams {
   // the parallel regions cost more than they share (N = 1000 runs 1.36x faster on 1 thread
   // than on 2, N = 10^4 1.87x faster on 2: docs/performance.md); results do not depend on it
   std::size_t min_grains_per_thread = 2500;
+  // the same for the measurement's loops (sim/measurement_threads.hpp), which do less work a
+  // grain than a step: at 10^4 grains they ran slower on two threads than on one
+  std::size_t min_grains_per_measurement_thread = 25000;
 };
 
 // Stress in the compression-positive convention, sigma_ab = (1/A) [sum_c f_a r_b + sum_i m u_a u_b],

@@ -29,12 +29,13 @@ struct ContactHistory {
 // Springs given as (i, j, xi[, roll]) in any order, put in compressed rows over n grains
 // (each pair stored with i < j; xi does not change sign when i and j swap, since the sliding
 // velocity (v_i - v_j).t + omega_i r_i + omega_j r_j is symmetric in the pair; the rolling
-// spring, driven by R* (omega_i - omega_j), does). `roll` is empty or as long as xi.
+// spring, driven by R* (omega_i - omega_j), does). `roll` is empty or as long as xi. The same
+// result on any number of threads.
 struct KeyedHistory {
   std::vector<std::uint32_t> rows, cols;
   ContactHistory history;
 };
 KeyedHistory keyed_history(std::size_t n, const std::vector<std::uint32_t>& pi, const std::vector<std::uint32_t>& pj,
-                           const std::vector<double>& xi, const std::vector<double>& roll = {});
+                           const std::vector<double>& xi, const std::vector<double>& roll = {}, int threads = 1);
 
 }  // namespace grainflow

@@ -38,6 +38,15 @@ class RunWatch {
   // once, when the first steps have run for first_steps_s: "... particle-steps/s over the first 1.0 s: predicted wall
   // time 12.3 min"; otherwise nothing
   std::optional<std::string> first_rate(Clock::time_point now);
+  // once in each phase of the first run, when its rate has settled, the time that phase takes
+  // at it. The first second's rate is a loose gas's, which at 10^6 grains ran 1.75x as fast as
+  // the packed grains: from it the preparation of 6.2 minutes was predicted to take 2.6.
+  // Preparing, the rate is measured over first_steps_s from kSettledPreparation of the predicted
+  // steps: "preparation: 4.1e+07 particle-steps/s once packed: predicted preparation time 5.8 min
+  // (5.1 min for the rest)". Shearing, over its first first_steps_s: "shear: 3.5e+07
+  // particle-steps/s over its first 1.0 s: predicted shear time 7.2 min (7.2 min for the rest)".
+  std::optional<std::string> phase_rate(Clock::time_point now);
+  static constexpr double kSettledPreparation = 0.05;
   // "preparing: 12000 of about 24000 compression steps; 40 s so far, ETA 2.1 min" or "shearing: 35% (...)"
   std::string progress_line(Clock::time_point now);
 
@@ -52,6 +61,13 @@ class RunWatch {
   const RunCounters& counters_;
   double first_steps_s_;
   bool reported_first_ = false;
+  // where a phase's settled rate is measured from: the moment and that phase's step counter
+  struct PhaseMark {
+    std::optional<Clock::time_point> t;
+    double steps = 0.0;
+    bool reported = false;
+  };
+  PhaseMark preparation_, shear_;
   // the first moment steps were seen, and what was done then (a resumed run starts above 0)
   std::optional<Clock::time_point> t_seen_;
   double done_seen_ = 0.0;
