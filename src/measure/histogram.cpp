@@ -13,20 +13,6 @@ void FineHistogram::merge(const FineHistogram& o) {
   overflow_ += o.overflow_;
 }
 
-void reset_per_thread(std::vector<FineHistogram>& scratch, const FineHistogram& like, int threads) {
-  scratch.resize(static_cast<std::size_t>(std::max(threads, 1)), FineHistogram(like.width(), like.origin(), like.max_bins()));
-  for (FineHistogram& h : scratch) {
-    if (h.width() != like.width() || h.origin() != like.origin() || h.max_bins() != like.max_bins())
-      h = FineHistogram(like.width(), like.origin(), like.max_bins());
-    h.clear();
-  }
-}
-
-void merge_in_order(FineHistogram& into, const std::vector<FineHistogram>& scratch) {
-  for (const FineHistogram& h : scratch)
-    if (h.total() + h.overflow() > 0) into.merge(h);
-}
-
 Pdf FineHistogram::from_edges(const std::vector<long long>& fine) const {
   Pdf pdf;
   const double n = static_cast<double>(total_ + overflow_);  // overflow keeps its share of probability

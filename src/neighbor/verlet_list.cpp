@@ -93,15 +93,15 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   };
   auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
 
-  // bin the particles (a counting sort by cell: core/counting_sort.hpp)
+  // bin the particles (a counting sort by cell: core/counting_sort.hpp), on one thread: on
+  // two its scattered writes made the neighbour phase 19% slower at 10^6 grains and 5% at 10^5
+  // (docs/performance.md "Large cells")
   const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   cell_of_.resize(n);
-  const auto grains = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (long long i = 0; i < grains; ++i)
-    cell_of_[i] = static_cast<std::uint32_t>(row_of(p.y[i]) * nx + column_of(p.x[i]));
-  cells_.sort(cell_of_.data(), n, n_cells, threads);
-  const std::vector<std::uint32_t>&cell_of = cell_of_, &cell_start = cells_.start, &cell_members = cells_.order;
+  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = static_cast<std::uint32_t>(row_of(p.y[i]) * nx + column_of(p.x[i]));
+  cells_.sort(cell_of_.data(), n, n_cells, 1);
+  // plain pointers in locals: through the members the scan may reload them after every store
+  const std::uint32_t *cell_of = cell_of_.data(), *cell_start = cells_.start.data(), *cell_members = cells_.order.data();
 
   // the partners j > i in reach of particle i among the members of cells [lo, hi] (adjacent
   // cells of one row), appended to out; a branch-free compaction (the tests are random: a

@@ -3,11 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <omp.h>
-
 #include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/run/observable_estimate.hpp"
-#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -32,27 +29,17 @@ void ContactForces::sample(const Simulation& sim) {
   const std::size_t c = F_.size() / plan_.samples_per_chunk;
   if (c >= chunks_.size()) chunks_.emplace_back(plan_.force_bin);
   FineHistogram& abs_fy = chunks_[c];
-  // the RMS of f_y counts each contact with both signs (action and reaction); the moments in
-  // fixed chunks of pairs, the PDF on each thread's own histogram
-  const int threads = measurement_threads(sim);
-  const std::vector<double>& fx = sim.pair_fx();
-  const std::vector<double>& fy = sim.pair_fy();
-  reset_per_thread(by_thread_, abs_fy, threads);
-  const std::vector<double>& s =
-      chunked_sums(fy.size(), kPairChunk, 3, threads, sums_, [&](std::size_t lo, std::size_t hi, double* out) {
-        FineHistogram& h = by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
-        for (std::size_t k = lo; k < hi; ++k) {
-          if (fx[k] == 0.0 && fy[k] == 0.0) continue;  // not touching
-          const double f = std::abs(fy[k]);
-          out[0] += 1.0;
-          out[1] += f;
-          out[2] += f * f;
-          h.add(f);
-        }
-      });
-  merge_in_order(abs_fy, by_thread_);
-  const double nc = std::max(1.0, s[0]);
-  const double m1 = s[1] / nc, m2 = s[2] / nc;
+  // the RMS of f_y counts each contact with both signs (action and reaction)
+  double m1 = 0.0, m2 = 0.0;
+  const std::vector<double> fy = contact_forces_y(sim);
+  for (double f : fy) {
+    m1 += std::abs(f);
+    m2 += f * f;
+    abs_fy.add(std::abs(f));
+  }
+  const double nc = std::max<double>(1.0, static_cast<double>(fy.size()));
+  m1 /= nc;
+  m2 /= nc;
   F_.push_back(std::sqrt(m2) / P_);  // F = delta f / (P d), d = 1
   F_abs_.push_back(std::sqrt(std::max(0.0, m2 - m1 * m1)) / P_);
   mean_abs_fy_.push_back(m1);

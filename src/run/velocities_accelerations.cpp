@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <omp.h>
-
 #include "grainflow/run/observable_estimate.hpp"
-#include "grainflow/sim/measurement_threads.hpp"
 
 namespace grainflow {
 
@@ -20,29 +17,19 @@ void VelocitiesAccelerations::sample(const Simulation& sim) {
   Chunk& ch = chunks_[c];
   const Particles& p = sim.particles();
   const std::size_t n = p.size();
-  const int threads = measurement_threads(sim);
-  const double y_mid = 0.5 * sim.box().ly(), gd = gd_;
-  reset_per_thread(vy_by_thread_, ch.vy, threads);
-  reset_per_thread(ay_by_thread_, ch.ay, threads);
-  // the moments in fixed chunks of grains, the PDFs on each thread's own histograms
-  const std::vector<double>& s = chunked_sums(n, kGrainChunk, 5, threads, sums_, [&](std::size_t lo, std::size_t hi, double* out) {
-    FineHistogram& hv = vy_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
-    FineHistogram& ha = ay_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double vy = p.vy[i], ay = p.fy[i] * p.inv_mass[i];
-      const double ux = p.vx[i] - gd * (p.y[i] - y_mid);
-      out[0] += vy;
-      out[1] += vy * vy;
-      out[2] += ay;
-      out[3] += ay * ay;
-      out[4] += ux * ux + vy * vy;
-      hv.add(vy);
-      ha.add(ay);
-    }
-  });
-  merge_in_order(ch.vy, vy_by_thread_);
-  merge_in_order(ch.ay, ay_by_thread_);
-  const double sv = s[0], svv = s[1], sa = s[2], saa = s[3], suu = s[4];
+  double sv = 0, svv = 0, sa = 0, saa = 0, suu = 0;
+  const double y_mid = 0.5 * sim.box().ly();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vy = p.vy[i], ay = p.fy[i] * p.inv_mass[i];
+    const double ux = p.vx[i] - gd_ * (p.y[i] - y_mid);
+    sv += vy;
+    svv += vy * vy;
+    sa += ay;
+    saa += ay * ay;
+    suu += ux * ux + vy * vy;
+    ch.vy.add(vy);
+    ch.ay.add(ay);
+  }
   const double nn = static_cast<double>(n);
   dv_.push_back(std::sqrt(std::max(0.0, svv / nn - (sv / nn) * (sv / nn))) / gd_);  // delta v / (gammadot d)
   A_.push_back(std::sqrt(std::max(0.0, saa / nn - (sa / nn) * (sa / nn))));         // delta a / (d / t_i^2)

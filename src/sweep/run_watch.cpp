@@ -102,21 +102,26 @@ std::optional<std::string> RunWatch::phase_rate(Clock::time_point now) {
                                                     : counters_.preparation_steps.load(std::memory_order_relaxed));
   if (mark.reported) return std::nullopt;
   if (!mark.t) {
-    // preparing: once the gas is packed; shearing: from the first moment seen
-    if (shearing || (cost_.preparation_steps > 0.0 && steps >= kSettledPreparation * cost_.preparation_steps)) {
-      mark.t = now;
-      mark.steps = steps;
+    if (shearing) {
+      // the shear's first second holds its start (a list build, the measurement's first
+      // samples): at 10^6 grains it ran at 0.70x the shear's mean rate
+      if (!shear_seen_) shear_seen_ = now;
+      if (std::chrono::duration<double>(now - *shear_seen_).count() < first_steps_s_) return std::nullopt;
+    } else if (!(cost_.preparation_steps > 0.0 && steps >= kSettledPreparation * cost_.preparation_steps)) {
+      return std::nullopt;  // still the loose gas
     }
+    mark.t = now;
+    mark.steps = steps;
     return std::nullopt;
   }
   const double dt = std::chrono::duration<double>(now - *mark.t).count();
-  if (dt < first_steps_s_ || steps <= mark.steps) return std::nullopt;
+  if (dt < kPhaseWindow * first_steps_s_ || steps <= mark.steps) return std::nullopt;
   mark.reported = true;
   const double rate = cost_.n * (steps - mark.steps) / dt;
   char buf[240];
   if (shearing) {
     std::snprintf(buf, sizeof buf,
-                  "shear: %.3g particle-steps/s over its first %.1f s: predicted shear time %s (%s for the rest)", rate,
+                  "shear: %.3g particle-steps/s over %.1f s after its first: predicted shear time %s (%s for the rest)", rate,
                   dt, human_duration(cost_.n * shear_max / rate).c_str(),
                   human_duration(cost_.n * std::max(0.0, shear_max - steps) / rate).c_str());
   } else {

@@ -52,31 +52,6 @@ TEST(FineHistogram, ValuesBeyondTheCapAreCountedAsOverflow) {
   EXPECT_NEAR(integral(h.linear_pdf(10)), 1.0 / 3.0, 1e-12);  // overflow keeps its share
 }
 
-// Filled on several threads, one scratch histogram each, merged in thread order: the state is
-// that of one histogram filled in order, whatever the split (counts are whole numbers and the
-// stored range is the occupied one), with overflow carried; and a reused scratch starts empty.
-TEST(FineHistogram, PerThreadScratchMergesToTheSerialHistogram) {
-  Random rng(3);
-  std::vector<double> v(20000);
-  for (double& x : v) x = rng.uniform(-2.0, 3.0);
-  v[17] = 1e9;  // an overflow
-  FineHistogram serial(0.01, 0.0, 1000);
-  for (double x : v) serial.add(x);
-  std::vector<FineHistogram> scratch;
-  for (int threads : {1, 3, 4}) {
-    for (int again = 0; again < 2; ++again) {
-      reset_per_thread(scratch, serial, threads);
-      ASSERT_EQ(scratch.size(), static_cast<std::size_t>(threads));
-      // an uneven split, later blocks holding smaller values than earlier ones
-      for (std::size_t i = 0; i < v.size(); ++i)
-        scratch[(i * 7 / v.size() + static_cast<std::size_t>(again)) % static_cast<std::size_t>(threads)].add(v[i]);
-      FineHistogram merged(0.01, 0.0, 1000);
-      merge_in_order(merged, scratch);
-      EXPECT_EQ(merged.state(), serial.state()) << threads << " threads";
-    }
-  }
-}
-
 TEST(ExponentialTail, RecoversTheDecayRate) {
   Random rng(3);
   FineHistogram h(0.005);

@@ -107,13 +107,18 @@ std::string copy_of(const nlohmann::json& cp, const std::string& name) {
 // Whether this build repeats the arithmetic of the build that wrote the fixture (7cefeb5's
 // Release build with -march=native on this kind of machine): then its uninterrupted run passes
 // through the fixture's state and the resumed record must equal it bitwise. A build that rounds
-// otherwise (the sanitizers' -O1 without -march=native, another CPU) takes another trajectory of
-// a chaotic flow from the first step: its records then agree with the fixture's run only within
-// their errors.
-bool repeats_the_writer(const nlohmann::json& whole) {
-  const nlohmann::json f = read_cbor(kV1Fixture)["measurement"]["series"]["F"];
-  for (std::size_t i = 0; i < f.size(); ++i)
-    if (!(whole["series"]["F"][i] == f[i])) return false;
+// otherwise (the sanitizers' -O1 without -march=native, another CPU, or a measurement that sums
+// in another order, as the chunked sums of issue 32 do) differs in the last bits of some series
+// already before the stop: its records then agree with the fixture's run only within their
+// errors. `resumed`'s samples before the stop are the fixture's; every series is compared there.
+bool repeats_the_writer(const nlohmann::json& whole, const nlohmann::json& resumed) {
+  const std::size_t before = read_cbor(kV1Fixture)["measurement"]["series"]["F"].size();
+  for (const auto& [name, series] : whole["series"].items()) {
+    if (!resumed["series"].contains(name)) continue;
+    const nlohmann::json& r = resumed["series"][name];
+    for (std::size_t i = 0; i < before && i < series.size() && i < r.size(); ++i)
+      if (!(series[i] == r[i])) return false;
+  }
   return true;
 }
 
@@ -161,7 +166,7 @@ TEST(Checkpoint, AFormatOneCheckpointResumesToTheUninterruptedRecord) {
   ShearRunSpec s = fixture_run();
   s.checkpoint = copy_of(read_cbor(kV1Fixture), "v1.cbor");
   const nlohmann::json resumed = run_shear(s);
-  const bool bitwise = repeats_the_writer(whole);
+  const bool bitwise = repeats_the_writer(whole, resumed);
   if (!bitwise)
     std::cout << "[   NOTE   ] this build does not repeat the fixture writer's arithmetic: compared within errors\n";
   EXPECT_EQ(resumed["steps"], whole["steps"]);
@@ -196,7 +201,7 @@ TEST(Checkpoint, AnOlderStateWithoutTheLaterSeriesReportsThemNotMeasured) {
     EXPECT_TRUE(w[k]["value"].is_number()) << k;
     EXPECT_TRUE(o[k]["value"].is_null()) << k;
   }
-  const bool bitwise = repeats_the_writer(whole);
+  const bool bitwise = repeats_the_writer(whole, resumed);
   expect_same_run(o["F"], w["F"], bitwise, "F");
   // sigma_yy keeps its value and falls back to the error without the weighting
   if (bitwise) {

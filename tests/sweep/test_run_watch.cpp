@@ -54,7 +54,8 @@ TEST(RunWatch, FirstRateIsReportedOnceAfterTheFirstStepsAndPredictsTheWholeRun) 
 }
 
 // Issue 32: the first second's rate is the loose gas's; each phase's own prediction waits for
-// its settled rate: the preparation's from 5% of its predicted steps, the shear's from its start.
+// its settled rate: the preparation's from 5% of its predicted steps, the shear's from a second
+// after its start.
 TEST(RunWatch, EachPhaseIsPredictedOnceAtItsOwnSettledRate) {
   const ShearRunSpec s = spec_of(1000);
   const RunCostPrediction c = predict_run_cost(s);
@@ -66,26 +67,28 @@ TEST(RunWatch, EachPhaseIsPredictedOnceAtItsOwnSettledRate) {
   EXPECT_FALSE(w.phase_rate(at(t0, 0.5)));  // still the gas: no mark yet
   counters.preparation_steps = settled;
   EXPECT_FALSE(w.phase_rate(at(t0, 1.0)));  // the mark
-  counters.preparation_steps = settled + 500;
-  EXPECT_FALSE(w.phase_rate(at(t0, 1.5)));  // half a second of packed steps
-  counters.preparation_steps = settled + 1000;  // 1000 steps of 1000 grains in 1 s: 1e6 particle-steps/s
-  const auto prep = w.phase_rate(at(t0, 2.0));
+  counters.preparation_steps = settled + 1000;
+  EXPECT_FALSE(w.phase_rate(at(t0, 2.0)));  // a second of packed steps: shorter than the window
+  counters.preparation_steps = settled + 5000;  // 5000 steps of 1000 grains in 5 s: 1e6 particle-steps/s
+  const auto prep = w.phase_rate(at(t0, 6.0));
   ASSERT_TRUE(prep);
-  const double rest = 1000.0 * (c.preparation_steps - static_cast<double>(settled + 1000)) / 1e6;
+  const double rest = 1000.0 * (c.preparation_steps - static_cast<double>(settled + 5000)) / 1e6;
   EXPECT_NE(prep->find("preparation: 1e+06 particle-steps/s once packed"), std::string::npos) << *prep;
   EXPECT_NE(prep->find("(" + human_duration(rest) + " for the rest)"), std::string::npos) << *prep;
-  EXPECT_FALSE(w.phase_rate(at(t0, 3.0)));  // once a phase
+  EXPECT_FALSE(w.phase_rate(at(t0, 7.0)));  // once a phase
   counters.shear_steps_max = 20000;         // shearing, resumed at step 4000
   counters.shear_steps = 4000;
-  EXPECT_FALSE(w.phase_rate(at(t0, 4.0)));  // the mark
-  counters.shear_steps = 6000;  // 2000 steps of 1000 grains in 2 s
-  const auto shear = w.phase_rate(at(t0, 6.0));
+  EXPECT_FALSE(w.phase_rate(at(t0, 8.0)));  // the shear's start: its first second is not its rate
+  counters.shear_steps = 4500;
+  EXPECT_FALSE(w.phase_rate(at(t0, 9.0)));  // the mark
+  counters.shear_steps = 9500;  // 5000 steps of 1000 grains in 5 s
+  const auto shear = w.phase_rate(at(t0, 14.0));
   ASSERT_TRUE(shear);
-  EXPECT_NE(shear->find("shear: 1e+06 particle-steps/s over its first 2.0 s: predicted shear time " +
-                        human_duration(20.0) + " (" + human_duration(14.0) + " for the rest)"),
+  EXPECT_NE(shear->find("shear: 1e+06 particle-steps/s over 5.0 s after its first: predicted shear time " +
+                        human_duration(20.0) + " (" + human_duration(10.5) + " for the rest)"),
             std::string::npos)
       << *shear;
-  EXPECT_FALSE(w.phase_rate(at(t0, 9.0)));
+  EXPECT_FALSE(w.phase_rate(at(t0, 20.0)));
 }
 
 TEST(RunWatch, WorkLeftFollowsThePhaseAndTheReplicas) {

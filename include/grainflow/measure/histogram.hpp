@@ -37,14 +37,6 @@ class FineHistogram {
   void merge(const FineHistogram& other);  // same width and origin
 
   double width() const { return width_; }
-  double origin() const { return origin_; }
-  long long max_bins() const { return max_bins_; }
-  // empty again, with the same binning (keeps its memory: scratch reused at every sample)
-  void clear() {
-    counts_.clear();
-    lo_ = 0;
-    total_ = overflow_ = 0;
-  }
   std::uint64_t total() const { return total_; }
   std::uint64_t overflow() const { return overflow_; }
 
@@ -83,12 +75,5 @@ class FineHistogram {
   std::vector<double> counts_;
   std::uint64_t total_ = 0, overflow_ = 0;
 };
-
-// Scratch for filling a histogram on several threads: one empty histogram of `like`'s binning
-// per thread of a team of `threads`; each thread adds to scratch[omp_get_thread_num()], and
-// merge_in_order() adds them to `into`. Counts are whole numbers and the stored range is the
-// occupied one, so the result is bitwise that of one thread however the values were split.
-void reset_per_thread(std::vector<FineHistogram>& scratch, const FineHistogram& like, int threads);
-void merge_in_order(FineHistogram& into, const std::vector<FineHistogram>& scratch);
 
 }  // namespace grainflow

@@ -2,7 +2,6 @@
 // The contact forces: delta f = RMS of the transverse force f_y over every force-bearing contact
 // (F = delta f / (P d), the paper's eq. 3), the PDF of |f_y| and its exponential tail beta,
 // with the fits the text leaves open (docs/reproduction.md).
-#include "grainflow/core/parallel.hpp"
 #include "grainflow/measure/histogram.hpp"
 #include "grainflow/run/measurement_part.hpp"
 #include "grainflow/run/measurement_plan.hpp"
@@ -29,9 +28,6 @@ class ContactForces : public MeasurementPart {
   double modelled_delta_f_;  // P d (1 + 2.5 K^-1/4 I^3/4), the paper's eq. 3, for beta's rescaling
   std::vector<double> F_, F_abs_, mean_abs_fy_;
   std::vector<FineHistogram> chunks_;  // |f_y| of each chunk of plan_.samples_per_chunk samples
-  // scratch of a sample on the run's threads (core/parallel.hpp, measure/histogram.hpp)
-  ChunkSums sums_;
-  std::vector<FineHistogram> by_thread_;
 };
 
 }  // namespace grainflow

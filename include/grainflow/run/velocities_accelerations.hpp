@@ -2,7 +2,6 @@
 // The grains' velocity and acceleration fluctuations: delta v and delta a, the standard
 // deviations of v_y and a_y = F_y / m over the grains (the mean flow is along x; the paper's
 // eqs. 4 and 6), their PDFs, and the granular temperature of the non-affine motion.
-#include "grainflow/core/parallel.hpp"
 #include "grainflow/measure/histogram.hpp"
 #include "grainflow/run/measurement_part.hpp"
 #include "grainflow/run/measurement_plan.hpp"
@@ -28,9 +27,6 @@ class VelocitiesAccelerations : public MeasurementPart {
   double gd_;
   std::vector<double> dv_, A_, T_;
   std::vector<Chunk> chunks_;  // of plan_.samples_per_chunk samples each
-  // scratch of a sample on the run's threads (core/parallel.hpp, measure/histogram.hpp)
-  ChunkSums sums_;
-  std::vector<FineHistogram> vy_by_thread_, ay_by_thread_;
 };
 
 }  // namespace grainflow

@@ -39,14 +39,18 @@ class RunWatch {
   // time 12.3 min"; otherwise nothing
   std::optional<std::string> first_rate(Clock::time_point now);
   // once in each phase of the first run, when its rate has settled, the time that phase takes
-  // at it. The first second's rate is a loose gas's, which at 10^6 grains ran 1.75x as fast as
-  // the packed grains: from it the preparation of 6.2 minutes was predicted to take 2.6.
-  // Preparing, the rate is measured over first_steps_s from kSettledPreparation of the predicted
-  // steps: "preparation: 4.1e+07 particle-steps/s once packed: predicted preparation time 5.8 min
-  // (5.1 min for the rest)". Shearing, over its first first_steps_s: "shear: 3.5e+07
-  // particle-steps/s over its first 1.0 s: predicted shear time 7.2 min (7.2 min for the rest)".
+  // at it. The first second's rate is a loose gas's, which at 10^6 grains ran 2x as fast as the
+  // packed grains: from it a preparation of 6.4 minutes was predicted to take 3.2. The rate is
+  // measured over kPhaseWindow x first_steps_s: one second at 10^6 grains is 40 steps, and held a
+  // sample of the velocity field or not (3.2e7 against a mean of 4.0e7 particle-steps/s).
+  // Preparing, from kSettledPreparation of the predicted steps: "preparation: 3.5e+07
+  // particle-steps/s once packed: predicted preparation time 6.1 min (5.7 min for the rest)".
+  // Shearing, from first_steps_s after its start (a list build, the measurement's first
+  // samples): "shear: 4.0e+07 particle-steps/s over 5.0 s after its first: predicted shear time
+  // 35 s (29 s for the rest)".
   std::optional<std::string> phase_rate(Clock::time_point now);
   static constexpr double kSettledPreparation = 0.05;
+  static constexpr double kPhaseWindow = 5.0;
   // "preparing: 12000 of about 24000 compression steps; 40 s so far, ETA 2.1 min" or "shearing: 35% (...)"
   std::string progress_line(Clock::time_point now);
 
@@ -68,6 +72,7 @@ class RunWatch {
     bool reported = false;
   };
   PhaseMark preparation_, shear_;
+  std::optional<Clock::time_point> shear_seen_;  // the first moment the shear was seen
   // the first moment steps were seen, and what was done then (a resumed run starts above 0)
   std::optional<Clock::time_point> t_seen_;
   double done_seen_ = 0.0;
