@@ -45,17 +45,19 @@ def compression_twin(key):
 
 
 def seed_mean(records, name):
-    """the seeds' mean, its standard error from the records' errors, from the seeds' scatter,
-    and the count"""
+    """the seeds' mean, its standard error from the records' errors, from the seeds' scatter
+    (None for one seed: its own error is then the comparison's), and the count"""
     obs = [r["result"]["observables"][name] for r in records
            if r["result"]["observables"].get(name, {}).get("value") is not None]
     m = len(obs)
-    if m < 2:
+    if m < 1:
         return None
     xs = [o["value"] for o in obs]
     mean = sum(xs) / m
+    reported = math.sqrt(sum((o.get("stderr") or 0.0) ** 2 for o in obs)) / m
+    if m < 2:
+        return mean, reported, None, m
     sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (m - 1))
-    reported = math.sqrt(sum(o.get("stderr", 0.0) ** 2 for o in obs)) / m
     return mean, reported, sd / math.sqrt(m), m
 
 
@@ -90,7 +92,8 @@ def main():
             cols = []
             for o in OBSERVABLES:
                 st = stats[name][o]
-                cols.append("-" if st is None else f"{st[0]:.4g} +- {st[1]:.2g} ({st[2]:.2g})")
+                scatter = "one seed" if st is None or st[2] is None else f"{st[2]:.2g}"
+                cols.append("-" if st is None else f"{st[0]:.4g} +- {st[1]:.2g} ({scatter})")
             print(f"| {label} | {name} | {len(r)} | " + " | ".join(cols) + " |")
         for name, _ in sides:
             cols = []

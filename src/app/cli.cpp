@@ -65,8 +65,9 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "unit is a long time: docs/model.md section 6)")
       ->capture_default_str();
   cmd.add_option("--preparation", f.preparation,
-                 "how the packing is brought to rest at P: compression (molecular dynamics; its time grows with N) "
-                 "or fire (FIRE's quench at n_c = 20; its time does not: docs/performance.md \"Large cells\")")
+                 "how the packing is brought to rest at P: compression (molecular dynamics; 32 and 92 t_i at 10^4 "
+                 "and 10^5 grains) or fire (FIRE's quench at n_c = 20; 17, 22 and 32 t_i at 10^4, 10^5 and 10^6: "
+                 "docs/performance.md \"Large cells\")")
       ->capture_default_str();
   cmd.add_option("--prepared-in", s.prepared_in,
                  "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");

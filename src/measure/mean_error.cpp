@@ -59,4 +59,12 @@ MeanError mean_error(const std::vector<double>& series) {
   return out;
 }
 
+MeanError correlated_jackknife(double estimate, const std::vector<double>& leave_one_out) {
+  const double g = static_cast<double>(leave_one_out.size());
+  std::vector<double> pseudo;
+  pseudo.reserve(leave_one_out.size());
+  for (double t : leave_one_out) pseudo.push_back(g * estimate - (g - 1.0) * t);
+  return mean_error(pseudo);
+}
+
 }  // namespace grainflow

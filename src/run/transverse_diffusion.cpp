@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "grainflow/measure/exponential_tail.hpp"
+#include "grainflow/measure/mean_error.hpp"
 #include "grainflow/run/observable_estimate.hpp"
 #include "grainflow/sim/measurement_threads.hpp"
 
@@ -83,7 +84,12 @@ void TransverseDiffusion::report(const SteadyWindow& window, nlohmann::json& rec
   }
   const bool whole = covers(window) && std::isfinite(D) &&
                      std::all_of(loo.begin(), loo.end(), [](double v) { return std::isfinite(v); });
-  const double se = whole && loo.size() >= 2 ? jackknife_stderr(loo) : NAN;
+  // The groups' windows overlap (a group spans a strain unit, its lags reach 5): neighbouring
+  // leave-one-out values are correlated, and the plain delete-one-group jackknife, taking them as
+  // independent, made D's error too small (two seeds at I = 0.001, N = 10^4, differed by 5 of
+  // them). The pseudo-values' series carries that correlation into the error (mean_error.hpp).
+  const MeanError jk = whole && loo.size() >= 2 ? correlated_jackknife(D, loo) : MeanError{};
+  const double se = whole && loo.size() >= 2 ? jk.stderr_ : NAN;
   if (!covers(window)) {
     o["D_over_d2gd"] = o["D_over_ell_d_gd"] = not_measured();
     record["transverse_diffusion"] = {{"groups", 0}};
@@ -91,9 +97,13 @@ void TransverseDiffusion::report(const SteadyWindow& window, nlohmann::json& rec
   }
   o["D_over_d2gd"] = {{"value", or_null(whole ? D : NAN)},
                       {"stderr", or_null(se)},
-                      {"n_eff", loo.size()},
-                      {"reliable", whole && loo.size() >= 8},
-                      {"method", "delete-one-group jackknife over groups of 4 origins (a strain unit)"}};
+                      {"n_eff", jk.n_effective},
+                      {"groups", loo.size()},
+                      {"tau_int_groups", jk.tau_int},
+                      {"reliable", whole && jk.reliable},
+                      {"method",
+                       "delete-one-group jackknife over groups of 4 origins (a strain unit), its pseudo-values' "
+                       "mean error with their correlation (mean_error.hpp)"}};
   // D / (ell d gammadot), with ell's error and D's combined as if independent
   const nlohmann::json ell = o.value("vortex_size", nlohmann::json::object());
   const double l = ell.value("value", nlohmann::json()).is_number() ? ell["value"].get<double>() : NAN;
@@ -101,7 +111,7 @@ void TransverseDiffusion::report(const SteadyWindow& window, nlohmann::json& rec
   const double ratio = whole ? D / l : NAN;
   o["D_over_ell_d_gd"] = {{"value", or_null(ratio)},
                           {"stderr", or_null(std::abs(ratio) * std::hypot(se / D, l_se / l))},
-                          {"n_eff", loo.size()},
+                          {"n_eff", jk.n_effective},
                           {"reliable", false},  // the two errors are not independent
                           {"method", "D and the vortex size's relative errors in quadrature"}};
   // the MSD's local exponent over the fit range: 1 for diffusion

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "grainflow/core/random.hpp"
+#include "grainflow/measure/exponential_tail.hpp"
 #include "grainflow/measure/mean_error.hpp"
 #include "grainflow/measure/steady_state.hpp"
 
@@ -126,6 +127,51 @@ TEST(MeanError, AConstantSeriesHasNoError) {
   const MeanError e = mean_error(std::vector<double>(100, 3.5));
   EXPECT_DOUBLE_EQ(e.mean, 3.5);
   EXPECT_EQ(e.stderr_, 0.0);
+}
+
+// Groups whose data overlap, as the mean square displacement's do (a group of origins spans a
+// strain unit, its lags five): each group's value is the mean of a window of W independent
+// increments starting at the group, and the estimate is the groups' mean. Over many
+// realisations the plain delete-one-group jackknife reports about 1/sqrt(W) of the error; the
+// correlated jackknife reports it; for independent groups (W = 1) both do.
+TEST(CorrelatedJackknife, GroupsWithOverlappingWindowsGetTheirTrueError) {
+  for (const std::size_t w : {std::size_t{1}, std::size_t{5}}) {
+    Random rng(11 + w);
+    const std::size_t groups = 60;
+    const int realisations = 400;
+    std::vector<double> estimates;
+    double reported = 0.0, plain = 0.0;
+    for (int r = 0; r < realisations; ++r) {
+      std::vector<double> z(groups + w), y(groups);
+      for (double& v : z) v = gaussian(rng);
+      double sum = 0.0;
+      for (std::size_t g = 0; g < groups; ++g) {
+        for (std::size_t k = 0; k < w; ++k) y[g] += z[g + k] / static_cast<double>(w);
+        sum += y[g];
+      }
+      std::vector<double> loo;
+      for (double v : y) loo.push_back((sum - v) / static_cast<double>(groups - 1));
+      const double theta = sum / static_cast<double>(groups);
+      estimates.push_back(theta);
+      const MeanError e = correlated_jackknife(theta, loo);
+      EXPECT_NEAR(e.mean, theta, 1e-12);  // the mean's jackknife is the mean itself
+      reported += e.stderr_ * e.stderr_ / realisations;
+      plain += jackknife_stderr(loo) * jackknife_stderr(loo) / realisations;
+    }
+    double m = 0.0, var = 0.0;
+    for (double t : estimates) m += t / realisations;
+    for (double t : estimates) var += (t - m) * (t - m) / (realisations - 1);
+    // as errors (rms reported over the realisations' scatter): inside the project's bar [0.75,
+    // 1.33] with room; the monotone sequence errs on the safe side on 60 samples (1.19 here)
+    const double ratio = std::sqrt(reported / var), plain_ratio = std::sqrt(plain / var);
+    EXPECT_GT(ratio, 0.85) << "W = " << w;
+    EXPECT_LT(ratio, 1.25) << "W = " << w;
+    if (w == 1) {
+      EXPECT_NEAR(plain_ratio, 1.0, 0.1);
+    } else {
+      EXPECT_LT(plain_ratio, 0.65) << "the plain jackknife, W = " << w;
+    }
+  }
 }
 
 TEST(SteadyState, HalvesOfAStationaryAR1SeriesRarelyExceedTheDriftThreshold) {

@@ -31,4 +31,11 @@ struct MeanError {
 
 MeanError mean_error(const std::vector<double>& series);
 
+// The delete-one-group jackknife of an estimate whose groups are correlated in time (each
+// group's data overlap the next groups', as the windows of a mean square displacement do):
+// its pseudo-values g theta - (g - 1) theta_(-k), k = 0 .. g-1 (Quenouille 1956; Efron & Stein
+// 1981), are a series whose mean is the bias-corrected estimate, and whose mean's error by
+// mean_error() counts their correlation. For independent groups it is the plain jackknife's.
+MeanError correlated_jackknife(double estimate, const std::vector<double>& leave_one_out);
+
 }  // namespace grainflow
