@@ -104,7 +104,7 @@ std::optional<std::string> RunWatch::phase_rate(Clock::time_point now) {
   if (!mark.t) {
     if (shearing) {
       // the shear's first second holds its start (a list build, the measurement's first
-      // samples): at 10^6 grains it ran at 0.70x the shear's mean rate
+      // samples): at 10^6 grains it ran at 0.70x the shear's mean rate in one run, 1.2x in another
       if (!shear_seen_) shear_seen_ = now;
       if (std::chrono::duration<double>(now - *shear_seen_).count() < first_steps_s_) return std::nullopt;
     } else if (!(cost_.preparation_steps > 0.0 && steps >= kSettledPreparation * cost_.preparation_steps)) {
