@@ -94,7 +94,7 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
 
   // bin the particles (a counting sort by cell: core/counting_sort.hpp), on one thread: on
-  // two its scattered writes made the neighbour phase 19% slower at 10^6 grains and 5% at 10^5
+  // two its scattered writes made the neighbour phase 19% slower at 10^6 grains
   // (docs/performance.md "Large cells")
   const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   cell_of_.resize(n);
