@@ -35,8 +35,8 @@ TEST(ThreadDeterminism, OneTwoAndThreeThreadsGiveTheSameTrajectory) {
 }
 
 // The measurement is threaded too (issue 32): its sums run over fixed chunks of grains, pairs or
-// grid rows, added in chunk order, and its histograms fill one per thread (whole counts), so a
-// record reads the same on 1, 2 and 3 threads, bit for bit: every observable with its error, the
+// grid rows, added in chunk order (its histograms stay on one thread), so a record reads the
+// same on 1, 2 and 3 threads, bit for bit: every observable with its error, the
 // PDFs, psi, the layers, the velocity field, the diffusion and every series behind them.
 TEST(ThreadDeterminism, ARunsRecordIsTheSameOnOneTwoAndThreeThreads) {
   auto record = [](int threads) {
