@@ -63,14 +63,19 @@ double drift_range(Particles& p, const LeesEdwardsBox& old_box, const LeesEdward
 double kick_and_drift(Particles& p, double h, const LeesEdwardsBox& old_box, const LeesEdwardsBox& box,
                       CellRescale scale, double dt, DisplacementSinceBuild& moved, int threads) {
   double max_d2 = 0.0;
-  // one parallel region, no barrier between the two loops: each thread drifts the block of
-  // grains it has just kicked (a region costs about 4 us on two threads of this machine:
-  // docs/performance.md)
+  // one parallel region, no barrier between the two loops: each thread kicks and drifts its
+  // block of grains a chunk at a time, so that the drift finds the velocities it reads in
+  // cache (at 10^6 grains a thread's block is 100 MB; a region costs about 4 us on two
+  // threads of this machine: docs/performance.md). Each grain's arithmetic is that of a kick
+  // over the block and then a drift: the same bits.
 #pragma omp parallel num_threads(threads) reduction(max : max_d2)
   {
     const Block b = this_thread_block(p.size());
-    kick_range(p, h, b.lo, b.hi);
-    max_d2 = drift_range(p, old_box, box, scale, dt, moved, b.lo, b.hi);
+    for (std::size_t lo = b.lo; lo < b.hi; lo += kGrainChunk) {
+      const std::size_t hi = std::min(b.hi, lo + kGrainChunk);
+      kick_range(p, h, lo, hi);
+      max_d2 = std::max(max_d2, drift_range(p, old_box, box, scale, dt, moved, lo, hi));
+    }
   }
   return std::sqrt(max_d2);
 }
