@@ -47,7 +47,7 @@ int db_list(const DbFlags& f) {
           std::printf(" %s=%.4g", o, e["value"].get<double>());
       }
     if (is_completed(r))  // docs/model.md section 16
-      std::printf(" cell=%s", record_finite_size(r["result"]).value("verdict", "?").c_str());
+      std::printf(" cell=%s", finite_size_label(r["result"]).c_str());
     if (!is_completed(r)) std::printf(" error: %s", r.value("error", "").c_str());
     std::printf("\n");
   }

@@ -65,6 +65,11 @@ nlohmann::json record_finite_size(const nlohmann::json& result) {
   return v;
 }
 
+std::string finite_size_label(const nlohmann::json& result) {
+  const nlohmann::json f = record_finite_size(result);
+  return f.value("verdict", "?") + (f.value("read_from_share", false) ? "(share)" : "");
+}
+
 std::string too_small_reason(const nlohmann::json& result) {
   const nlohmann::json f = record_finite_size(result);
   if (f.value("verdict", "") != "too_small") return "";

@@ -55,6 +55,7 @@ TEST(FiniteSize, ARecordWithTheShareButNoVerdictGetsItsVerdictFromTheShare) {
   EXPECT_TRUE(v["read_from_share"].get<bool>());
   EXPECT_TRUE(v["ell_over_Lx"].is_null());  // the cell's size is in the velocity_field part, not loaded
   EXPECT_EQ(too_small_reason(result).rfind("cell too small: the longest wavelengths hold 0.65", 0), 0u);
+  EXPECT_EQ(finite_size_label(result), "too_small(share)");  // db list says where it came from
   result["velocity_field"] = {{"grid", {50, 25}}, {"cell", {2.0, 2.0}}};
   EXPECT_DOUBLE_EQ(record_finite_size(result)["ell_over_Lx"].get<double>(), 49.6 / 100.0);
   EXPECT_DOUBLE_EQ(record_finite_size(result)["ell_over_Ly"].get<double>(), 49.6 / 50.0);
@@ -65,6 +66,7 @@ TEST(FiniteSize, ARecordWithTheShareButNoVerdictGetsItsVerdictFromTheShare) {
   result["finite_size"] = {{"verdict", "too_small"}, {"long_wave_share", 0.3}};
   EXPECT_EQ(record_finite_size(result)["verdict"], "too_small");
   EXPECT_FALSE(record_finite_size(result).contains("read_from_share"));
+  EXPECT_EQ(finite_size_label(result), "too_small");
 }
 
 // the spectrum's slope (2026-12-24): a cell whose E(k) still rises towards its size is too small
