@@ -61,7 +61,9 @@ TEST(FiniteSize, ARecordWithTheShareButNoVerdictGetsItsVerdictFromTheShare) {
   EXPECT_DOUBLE_EQ(record_finite_size(result)["ell_over_Ly"].get<double>(), 49.6 / 50.0);
   result["observables"] = readings(0.07, 40, 26);
   EXPECT_EQ(record_finite_size(result)["verdict"], "large_enough");
+  EXPECT_EQ(finite_size_label(result), "large_enough(share)");
   EXPECT_EQ(too_small_reason(result), "");
+  EXPECT_EQ(finite_size_label(nlohmann::json{{"observables", nlohmann::json::object()}}), "not_measured");
   // a record's own block wins over the share
   result["finite_size"] = {{"verdict", "too_small"}, {"long_wave_share", 0.3}};
   EXPECT_EQ(record_finite_size(result)["verdict"], "too_small");

@@ -38,8 +38,8 @@ nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx,
 // is loaded); "not_measured" for a record from before the field part
 nlohmann::json record_finite_size(const nlohmann::json& result);
 
-// the verdict as `db list` shows it: "too_small", or "too_small(share)" where it was read from
-// the long-wave share of a record without its own block (record_finite_size)
+// the verdict as `db list` shows it, with "(share)" appended where it was read from the
+// long-wave share of a record without its own block (record_finite_size): "too_small(share)"
 std::string finite_size_label(const nlohmann::json& result);
 
 // the one-line reason a record's cell is too small for the laws, or "" (any other verdict, or
