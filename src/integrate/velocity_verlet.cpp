@@ -64,10 +64,10 @@ double kick_and_drift(Particles& p, double h, const LeesEdwardsBox& old_box, con
                       CellRescale scale, double dt, DisplacementSinceBuild& moved, int threads) {
   double max_d2 = 0.0;
   // one parallel region, no barrier between the two loops: each thread kicks and drifts its
-  // block of grains a chunk at a time, so that the drift finds the velocities it reads in
-  // cache (at 10^6 grains the 12 arrays streamed are 96 MB, 48 MB a thread on two; a region costs about 4 us on two
-  // threads of this machine: docs/performance.md). Each grain's arithmetic is that of a kick
-  // over the block and then a drift: the same bits.
+  // block of grains a chunk at a time, so that the drift finds in cache the velocities the kick
+  // wrote (at 10^6 grains the 12 arrays streamed are 96 MB, 48 MB a thread on two; a region
+  // costs about 4 us on two threads of this machine: docs/performance.md). Each grain's
+  // arithmetic is that of a kick over the block and then a drift: the same bits.
 #pragma omp parallel num_threads(threads) reduction(max : max_d2)
   {
     const Block b = this_thread_block(p.size());

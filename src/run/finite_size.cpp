@@ -45,8 +45,8 @@ nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx,
           {"rule",
            "the long-wave share (shell 1 of E(k) over all shells but k = 0): large enough at most the largest share "
            "measured in a converged cell, too small from the smallest measured in one whose dv and F still grew "
-           "with it, undecided between; too small also where E(k)'s slope over shells 1-4 is at most -0.5 (the "
-           "spectrum still rising towards the cell's size) (docs/model.md section 16)"}};
+           "with it, undecided between; too small also where E(k)'s slope over shells 1-4 is at most "
+           "slope_too_small_at_most (the spectrum still rising towards the cell's size) (docs/model.md section 16)"}};
 }
 
 nlohmann::json record_finite_size(const nlohmann::json& result) {
