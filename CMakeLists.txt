@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(ZLIB REQUIRED)  # checkpoints are gzipped (core/gzip.hpp)
 
 add_library(grainflow_warnings INTERFACE)
 target_compile_options(grainflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -60,7 +61,7 @@ include(GNUInstallDirs)
 target_include_directories(grainflow_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(grainflow_engine PUBLIC OpenMP::OpenMP_CXX Threads::Threads Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE $<BUILD_INTERFACE:grainflow_warnings>)
+                      PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:grainflow_warnings>)
 
 # Most of a translation unit's compile time here is parsing nlohmann/json, CLI11 and GoogleTest
 # (150k preprocessed lines a test file; -fsyntax-only is 60-75% of its compile): each target
@@ -120,7 +121,7 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "DEM engine for 2D plane shear of friction
 set(CPACK_PACKAGE_CONTACT "grainflow developers")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "grainflow developers")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgomp1, libstdc++6, libeigen3-dev, nlohmann-json3-dev, python3-matplotlib")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgomp1, libstdc++6, zlib1g-dev, libeigen3-dev, nlohmann-json3-dev, python3-matplotlib")
 set(CPACK_GENERATOR DEB)
 include(CPack)
 

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 
-packages=(cmake make g++ git libeigen3-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-scipy)
+packages=(cmake make g++ git libeigen3-dev nlohmann-json3-dev zlib1g-dev libcli11-dev libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-scipy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,6 @@
 #include "grainflow/run/checkpoint_writer.hpp"
 
 #include "grainflow/run/run_checkpoint.hpp"
-#include "grainflow/sim/state_io.hpp"
 
 namespace grainflow {
 
@@ -14,7 +13,6 @@ void CheckpointWriter::after_step(const Simulation& sim, std::int64_t k, LoopSto
                              {"steps0", c_.steps0},
                              {"wall", clock_.total_s()},
                              {"preparation", c_.preparation},
-                             {"grains", state_to_json(sim, {})},
                              {"simulation", sim.exact_state()},
                              {"measurement", measurements_.state()},
                              {"health", health_.state()}});

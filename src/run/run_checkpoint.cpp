@@ -6,7 +6,9 @@
 #include <iterator>
 #include <vector>
 
+#include "grainflow/core/gzip.hpp"
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/packed_arrays.hpp"
 #include "grainflow/core/version.hpp"
 #include "grainflow/run/observable_estimate.hpp"
 #include "grainflow/sim/state_io.hpp"
@@ -17,16 +19,24 @@ nlohmann::json checkpoint_key(const ShearRunSpec& spec, const char* format) {
   return {{"format", format}, {"version", kVersion}, {"parameters", run_parameters(spec)}};
 }
 
+nlohmann::json read_checkpoint_file(const std::string& path) {
+  try {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<std::uint8_t> bytes(std::istreambuf_iterator<char>(in), {});
+    // checkpoints before the compressed form are plain CBOR, and still resume
+    if (is_gzip(bytes)) bytes = gzip_decompress(bytes);
+    nlohmann::json cp = nlohmann::json::from_cbor(bytes);
+    unpack_double_arrays(cp);
+    return cp;
+  } catch (const std::exception& e) {
+    throw InputError("checkpoint",
+                     path + " is not a readable checkpoint (" + e.what() + "); delete it to start the run afresh");
+  }
+}
+
 std::optional<nlohmann::json> read_checkpoint(const ShearRunSpec& spec) {
   if (spec.checkpoint.empty() || !std::filesystem::exists(spec.checkpoint)) return std::nullopt;
-  nlohmann::json cp;
-  try {
-    std::ifstream in(spec.checkpoint, std::ios::binary);
-    cp = nlohmann::json::from_cbor(std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {}));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("checkpoint", spec.checkpoint + " is not a readable checkpoint (" + e.what() +
-                                       "); delete it to start the run afresh");
-  }
+  nlohmann::json cp = read_checkpoint_file(spec.checkpoint);
   const nlohmann::json key = cp.value("key", nlohmann::json());
   if (key == checkpoint_key(spec, kCheckpointFormatV1)) {
     cp["measurement"] = measurement_state_from_v1(cp.at("measurement"));
@@ -38,8 +48,9 @@ std::optional<nlohmann::json> read_checkpoint(const ShearRunSpec& spec) {
   return cp;
 }
 
-void write_checkpoint(const std::string& path, const nlohmann::json& checkpoint) {
-  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(checkpoint);
+void write_checkpoint(const std::string& path, nlohmann::json checkpoint) {
+  pack_double_arrays(checkpoint);
+  const std::vector<std::uint8_t> bytes = gzip_compress(nlohmann::json::to_cbor(checkpoint), kCheckpointGzipLevel);
   write_file_atomically(path, std::string(bytes.begin(), bytes.end()), "checkpoint");
 }
 

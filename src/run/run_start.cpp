@@ -3,7 +3,6 @@
 #include "grainflow/run/paper_measurements.hpp"
 #include "grainflow/run/run_checkpoint.hpp"
 #include "grainflow/run/shear_preparation.hpp"
-#include "grainflow/sim/state_io.hpp"
 
 namespace grainflow {
 
@@ -19,9 +18,8 @@ std::unique_ptr<MeasurementSet> measurements_for(const ShearRunSpec& spec, const
 RunStart start_run(const ShearRunSpec& spec, const Progress& progress) {
   RunStart r;
   if (const std::optional<nlohmann::json> cp = read_checkpoint(spec)) {
-    SavedState grains = state_from_json(cp->at("grains"), spec.checkpoint);
-    r.sim = std::make_unique<Simulation>(sim_params(spec), std::move(grains.grains), grains.box);
-    r.sim->restore_exact_state(cp->at("simulation"));
+    // (checkpoints before 2026-12-24 also hold the grains as a saved state: not needed)
+    r.sim = restore_simulation(sim_params(spec), cp->at("simulation"));
     r.measurements = measurements_for(spec, *r.sim);
     r.measurements->restore(cp->at("measurement"));
     r.preparation = cp->at("preparation");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -540,17 +541,41 @@ nlohmann::json Simulation::exact_state() const {
   return j;
 }
 
-void Simulation::restore_exact_state(const nlohmann::json& j) {
+namespace {
+
+Particles particles_of_exact_state(const nlohmann::json& j) {
   const auto& q = j.at("particles");
   auto col = [&](const char* k) { return q.at(k).get<std::vector<double>>(); };
-  if (q.at("x").size() != p_.size()) throw InputError("checkpoint", "holds a different number of grains");
-  p_.x = col("x"), p_.y = col("y"), p_.vx = col("vx"), p_.vy = col("vy"), p_.omega = col("omega");
-  p_.fx = col("fx"), p_.fy = col("fy"), p_.torque = col("torque"), p_.radius = col("radius");
-  p_.inv_mass = col("inv_mass"), p_.inv_inertia = col("inv_inertia");
-  p_.id = q.at("id").get<std::vector<std::uint32_t>>();
+  Particles p;
+  p.x = col("x"), p.y = col("y"), p.vx = col("vx"), p.vy = col("vy"), p.omega = col("omega");
+  p.fx = col("fx"), p.fy = col("fy"), p.torque = col("torque"), p.radius = col("radius");
+  p.inv_mass = col("inv_mass"), p.inv_inertia = col("inv_inertia");
+  p.id = q.at("id").get<std::vector<std::uint32_t>>();
+  for (const auto* c : {&p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.torque, &p.radius, &p.inv_mass, &p.inv_inertia})
+    if (c->size() != p.size()) throw InputError("checkpoint", "its grain columns differ in length");
+  if (p.id.size() != p.size()) throw InputError("checkpoint", "its grain columns differ in length");
+  return p;
+}
+
+LeesEdwardsBox box_of_exact_state(const nlohmann::json& j) {
   const auto& b = j.at("box");
-  box_ = LeesEdwardsBox(b[0].get<double>(), b[1].get<double>(), b[3].get<double>());
-  box_.set_shift(b[2].get<double>());
+  LeesEdwardsBox box(b[0].get<double>(), b[1].get<double>(), b[3].get<double>());
+  box.set_shift(b[2].get<double>());
+  return box;
+}
+
+}  // namespace
+
+std::unique_ptr<Simulation> restore_simulation(SimParams params, const nlohmann::json& exact) {
+  auto sim = std::make_unique<Simulation>(params, particles_of_exact_state(exact), box_of_exact_state(exact));
+  sim->restore_exact_state(exact);
+  return sim;
+}
+
+void Simulation::restore_exact_state(const nlohmann::json& j) {
+  if (j.at("particles").at("x").size() != p_.size()) throw InputError("checkpoint", "holds a different number of grains");
+  p_ = particles_of_exact_state(j);
+  box_ = box_of_exact_state(j);
   const auto& l = j.at("list");
   list_.row_start = l.at("row_start").get<std::vector<std::uint32_t>>();
   list_.partner = l.at("partner").get<std::vector<std::uint32_t>>();

@@ -1,5 +1,6 @@
 // A run stopped at arbitrary moments and resumed from its checkpoints gives bitwise the same
-// result as the uninterrupted run; a checkpoint of another run is refused; a checkpoint of the
+// result as the uninterrupted run; a checkpoint is gzipped, its columns packed, and a plain CBOR
+// one (as written before) still resumes bitwise; a truncated one or one of another run is refused; a checkpoint of the
 // format-1 code (one measurement object, before the run's parts) resumes, translated; one that
 // lacks a part's state is refused by the part's name.
 #include <gtest/gtest.h>
@@ -13,7 +14,9 @@
 #include <set>
 #include <string>
 
+#include "grainflow/core/gzip.hpp"
 #include "grainflow/core/input_error.hpp"
+#include "grainflow/core/packed_arrays.hpp"
 #include "grainflow/run/run_checkpoint.hpp"
 #include "grainflow/run/shear_run.hpp"
 
@@ -56,6 +59,71 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOneBitwise) {
                            "transverse_diffusion"})
     EXPECT_EQ(resumed[part], whole[part]) << part;
   EXPECT_EQ(resumed["steps"], whole["steps"]);
+}
+
+namespace {
+// a run of small_run() stopped by its wall limit once: its checkpoint's path
+std::string interrupted_once(const std::string& name) {
+  ShearRunSpec s = small_run();
+  s.checkpoint = testing::TempDir() + "/" + name;
+  std::filesystem::remove(s.checkpoint);
+  s.wall_limit_s = 0.02;
+  EXPECT_THROW(run_shear(s), RunInterrupted);
+  return s.checkpoint;
+}
+
+std::vector<std::uint8_t> bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+}  // namespace
+
+TEST(Checkpoint, IsWrittenGzippedWithPackedColumnsAndOneCopyOfTheGrains) {
+  const std::string path = interrupted_once("compact.cbor");
+  const std::vector<std::uint8_t> bytes = bytes_of(path);
+  ASSERT_TRUE(is_gzip(bytes));
+  const nlohmann::json stored = nlohmann::json::from_cbor(gzip_decompress(bytes));
+  EXPECT_TRUE(stored["simulation"]["particles"]["x"].contains(kPackedDoublesKey));
+  EXPECT_FALSE(stored.contains("grains")) << "the grains are in simulation.particles";
+  const nlohmann::json cp = read_checkpoint_file(path);
+  EXPECT_TRUE(cp["simulation"]["particles"]["x"].is_array());
+  // what the plain CBOR of before would take, against the file
+  const std::size_t plain = nlohmann::json::to_cbor(cp).size();
+  std::cout << "[   INFO   ] checkpoint of " << small_run().n << " grains: " << bytes.size() << " bytes against "
+            << plain << " as plain CBOR\n";
+  EXPECT_LT(10 * bytes.size(), 9 * plain);
+  std::filesystem::remove(path);
+}
+
+TEST(Checkpoint, APlainCborCheckpointAsWrittenBeforeResumesBitwise) {
+  const nlohmann::json whole = run_shear(small_run());
+  const std::string path = interrupted_once("plain.cbor");
+  const std::vector<std::uint8_t> plain = nlohmann::json::to_cbor(read_checkpoint_file(path));
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(plain.data()),
+                                                                 static_cast<std::streamsize>(plain.size()));
+  ASSERT_FALSE(is_gzip(bytes_of(path)));
+  ShearRunSpec s = small_run();
+  s.checkpoint = path;
+  const nlohmann::json resumed = run_shear(s);
+  for (const char* part : {"observables", "series", "psi", "pdfs", "transverse_diffusion"})
+    EXPECT_EQ(resumed[part], whole[part]) << part;
+}
+
+TEST(Checkpoint, ACorruptCheckpointIsRefusedByName) {
+  const std::string path = interrupted_once("corrupt.cbor");
+  std::vector<std::uint8_t> bytes = bytes_of(path);
+  bytes.resize(bytes.size() / 2);
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(bytes.data()),
+                                                                 static_cast<std::streamsize>(bytes.size()));
+  ShearRunSpec s = small_run();
+  s.checkpoint = path;
+  try {
+    run_shear(s);
+    FAIL() << "resumed a truncated checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a readable checkpoint"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Checkpoint, ACheckpointOfAnotherRunIsRefused) {

@@ -4,6 +4,7 @@
 // side by side, each on its own threads.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -167,5 +168,9 @@ class Simulation {
 
 // Time step rule: dt = t_c / n_c with t_c the collision time of the two smallest grains.
 double stable_time_step(const Particles& p, const ContactLaw& law, double steps_per_collision);
+
+// A simulation made with `params` from a checkpoint's exact_state() alone: its grains, cell and
+// everything exact_state() holds (the run goes on bitwise).
+std::unique_ptr<Simulation> restore_simulation(SimParams params, const nlohmann::json& exact);
 
 }  // namespace grainflow
