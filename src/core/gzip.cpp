@@ -2,7 +2,9 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -16,13 +18,28 @@ constexpr std::size_t kChunk = std::size_t{1} << 20;
 // zlib counts in uInt: feed it in pieces no larger than that
 uInt piece(std::size_t left) { return static_cast<uInt>(std::min<std::size_t>(left, std::numeric_limits<uInt>::max())); }
 
+// zlib's stream state, released on every path out (a vector's growth may throw)
+struct Deflater {
+  z_stream z{};
+  explicit Deflater(int level) {
+    if (deflateInit2(&z, level, Z_DEFLATED, kGzipWindowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  }
+  ~Deflater() { deflateEnd(&z); }
+};
+struct Inflater {
+  z_stream z{};
+  Inflater() {
+    if (inflateInit2(&z, kGzipWindowBits) != Z_OK) throw std::bad_alloc();
+  }
+  ~Inflater() { inflateEnd(&z); }
+};
+
 }  // namespace
 
 std::vector<std::uint8_t> gzip_compress(const std::vector<std::uint8_t>& bytes, int level) {
   if (level < 1 || level > 9) throw std::invalid_argument("gzip level must be in [1, 9], got " + std::to_string(level));
-  z_stream z{};
-  if (deflateInit2(&z, level, Z_DEFLATED, kGzipWindowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("gzip: deflateInit2 failed");
+  Deflater d(level);
+  z_stream& z = d.z;
   std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(bytes.size())) + 64);
   z.next_in = const_cast<Bytef*>(bytes.data());
   std::size_t in_left = bytes.size(), done = 0;
@@ -37,15 +54,14 @@ std::vector<std::uint8_t> gzip_compress(const std::vector<std::uint8_t>& bytes, 
     in_left -= in_now - z.avail_in;
     done = static_cast<std::size_t>(z.next_out - out.data());
   } while (rc != Z_STREAM_END && rc != Z_STREAM_ERROR);
-  deflateEnd(&z);
   if (rc != Z_STREAM_END) throw std::runtime_error("gzip: deflate failed");
   out.resize(done);
   return out;
 }
 
 std::vector<std::uint8_t> gzip_decompress(const std::vector<std::uint8_t>& gz) {
-  z_stream z{};
-  if (inflateInit2(&z, kGzipWindowBits) != Z_OK) throw std::runtime_error("gzip: inflateInit2 failed");
+  Inflater f;
+  z_stream& z = f.z;
   std::vector<std::uint8_t> out;
   out.reserve(gz.size() * 2);
   z.next_in = const_cast<Bytef*>(gz.data());
@@ -60,14 +76,13 @@ std::vector<std::uint8_t> gzip_decompress(const std::vector<std::uint8_t>& gz) {
     rc = inflate(&z, Z_NO_FLUSH);
     in_left -= in_now - z.avail_in;
     done = static_cast<std::size_t>(z.next_out - out.data());
+    if (rc == Z_MEM_ERROR) throw std::bad_alloc();
     // no progress with room left to write: the input ran out before the stream's end
-    const bool stuck = rc == Z_BUF_ERROR && z.avail_out != 0;
-    if ((rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) || stuck) {
-      inflateEnd(&z);
-      throw std::runtime_error(stuck ? "gzip: the stream is truncated" : "gzip: the stream is corrupt");
-    }
+    if (rc == Z_BUF_ERROR && z.avail_out != 0) throw std::runtime_error("gzip: the stream is truncated");
+    if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) throw std::runtime_error("gzip: the stream is corrupt");
   }
-  inflateEnd(&z);
+  // one member only: anything after it was not written by gzip_compress
+  if (in_left != 0) throw std::runtime_error("gzip: " + std::to_string(in_left) + " bytes after the stream's end");
   out.resize(done);
   return out;
 }

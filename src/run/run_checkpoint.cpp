@@ -19,6 +19,12 @@ nlohmann::json checkpoint_key(const ShearRunSpec& spec, const char* format) {
   return {{"format", format}, {"version", kVersion}, {"parameters", run_parameters(spec)}};
 }
 
+namespace {
+InputError not_readable(const std::string& path, const std::string& why) {
+  return InputError("checkpoint", path + " is not a readable checkpoint (" + why + "); delete it to start the run afresh");
+}
+}  // namespace
+
 nlohmann::json read_checkpoint_file(const std::string& path) {
   try {
     std::ifstream in(path, std::ios::binary);
@@ -28,9 +34,10 @@ nlohmann::json read_checkpoint_file(const std::string& path) {
     nlohmann::json cp = nlohmann::json::from_cbor(bytes);
     unpack_double_arrays(cp);
     return cp;
-  } catch (const std::exception& e) {
-    throw InputError("checkpoint",
-                     path + " is not a readable checkpoint (" + e.what() + "); delete it to start the run afresh");
+  } catch (const nlohmann::json::exception& e) {
+    throw not_readable(path, e.what());
+  } catch (const std::runtime_error& e) {  // gzip's or the packed arrays'; not a lack of memory
+    throw not_readable(path, e.what());
   }
 }
 

@@ -1,5 +1,5 @@
 // gzip round trip on compressible and incompressible bytes, the magic test, and a truncated or
-// corrupted stream refused rather than read as something else.
+// corrupted stream, or one with bytes after it, refused rather than read as something else.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -47,6 +47,11 @@ TEST(Gzip, ATruncatedOrCorruptedStreamIsRefused) {
   auto gz = gzip_compress(bytes, 1);
   const std::vector<std::uint8_t> truncated(gz.begin(), gz.begin() + static_cast<std::ptrdiff_t>(gz.size() / 2));
   EXPECT_THROW(gzip_decompress(truncated), std::runtime_error);
+  std::vector<std::uint8_t> extra = gz;
+  extra.push_back(0);
+  EXPECT_THROW(gzip_decompress(extra), std::runtime_error) << "a byte after the stream";
+  const std::vector<std::uint8_t> no_trailer(gz.begin(), gz.end() - 4);  // cut inside the trailer
+  EXPECT_THROW(gzip_decompress(no_trailer), std::runtime_error);
   gz[gz.size() - 6] ^= 0xff;  // the CRC-32 of the trailer
   EXPECT_THROW(gzip_decompress(gz), std::runtime_error);
   EXPECT_THROW(gzip_compress(bytes, 0), std::invalid_argument);

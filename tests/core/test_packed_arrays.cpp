@@ -42,6 +42,7 @@ TEST(PackedArrays, LongDoubleArraysRoundTripBitForBitThroughCbor) {
   pack_double_arrays(j);
   EXPECT_TRUE(j["v"].contains(kPackedDoublesKey));
   EXPECT_TRUE(j["nested"]["deep"][1].contains(kPackedDoublesKey));
+  EXPECT_TRUE(j["nested"]["deep"][0].contains(kPackedDoublesKey)) << "64 values, the least that are packed";
   nlohmann::json back = nlohmann::json::from_cbor(nlohmann::json::to_cbor(j));
   unpack_double_arrays(back);
   expect_same_bits(original["v"], back["v"]);

@@ -62,13 +62,14 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOneBitwise) {
 }
 
 namespace {
-// a run of small_run() stopped by its wall limit once: its checkpoint's path
-std::string interrupted_once(const std::string& name) {
+// a run of small_run() stopped by its wall limit, `sittings` times: its checkpoint's path (a
+// wall limit of 1e-9 s stops at the first check on any machine; 0.01 s part way, as above)
+std::string interrupted(const std::string& name, int sittings, double wall_limit_s) {
   ShearRunSpec s = small_run();
   s.checkpoint = testing::TempDir() + "/" + name;
   std::filesystem::remove(s.checkpoint);
-  s.wall_limit_s = 0.02;
-  EXPECT_THROW(run_shear(s), RunInterrupted);
+  s.wall_limit_s = wall_limit_s;
+  for (int i = 0; i < sittings; ++i) EXPECT_THROW(run_shear(s), RunInterrupted) << "sitting " << i;
   return s.checkpoint;
 }
 
@@ -79,7 +80,7 @@ std::vector<std::uint8_t> bytes_of(const std::string& path) {
 }  // namespace
 
 TEST(Checkpoint, IsWrittenGzippedWithPackedColumnsAndOneCopyOfTheGrains) {
-  const std::string path = interrupted_once("compact.cbor");
+  const std::string path = interrupted("compact.cbor", 3, 0.01);
   const std::vector<std::uint8_t> bytes = bytes_of(path);
   ASSERT_TRUE(is_gzip(bytes));
   const nlohmann::json stored = nlohmann::json::from_cbor(gzip_decompress(bytes));
@@ -92,25 +93,32 @@ TEST(Checkpoint, IsWrittenGzippedWithPackedColumnsAndOneCopyOfTheGrains) {
   std::cout << "[   INFO   ] checkpoint of " << small_run().n << " grains: " << bytes.size() << " bytes against "
             << plain << " as plain CBOR\n";
   EXPECT_LT(10 * bytes.size(), 9 * plain);
+  // written and read again, the whole checkpoint is the same (dumped: NaN != NaN)
+  const std::string again = testing::TempDir() + "/compact-again.cbor";
+  write_checkpoint(again, cp);
+  EXPECT_EQ(read_checkpoint_file(again).dump(), cp.dump());
   std::filesystem::remove(path);
+  std::filesystem::remove(again);
 }
 
 TEST(Checkpoint, APlainCborCheckpointAsWrittenBeforeResumesBitwise) {
   const nlohmann::json whole = run_shear(small_run());
-  const std::string path = interrupted_once("plain.cbor");
+  const std::string path = interrupted("plain.cbor", 3, 0.01);
   const std::vector<std::uint8_t> plain = nlohmann::json::to_cbor(read_checkpoint_file(path));
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(plain.data()),
                                                                  static_cast<std::streamsize>(plain.size()));
   ASSERT_FALSE(is_gzip(bytes_of(path)));
   ShearRunSpec s = small_run();
   s.checkpoint = path;
-  const nlohmann::json resumed = run_shear(s);
+  std::string said;
+  const nlohmann::json resumed = run_shear(s, [&](const std::string& m) { said += m + "\n"; });
+  EXPECT_NE(said.find("resumed from " + path), std::string::npos) << said;
   for (const char* part : {"observables", "series", "psi", "pdfs", "transverse_diffusion"})
     EXPECT_EQ(resumed[part], whole[part]) << part;
 }
 
 TEST(Checkpoint, ACorruptCheckpointIsRefusedByName) {
-  const std::string path = interrupted_once("corrupt.cbor");
+  const std::string path = interrupted("corrupt.cbor", 1, 1e-9);
   std::vector<std::uint8_t> bytes = bytes_of(path);
   bytes.resize(bytes.size() / 2);
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(bytes.data()),
@@ -232,7 +240,9 @@ TEST(Checkpoint, AFormatOneCheckpointIsTranslatedPartByPart) {
 TEST(Checkpoint, AFormatOneCheckpointResumesToTheUninterruptedRecord) {
   const nlohmann::json whole = run_shear(fixture_run());
   ShearRunSpec s = fixture_run();
-  s.checkpoint = copy_of(read_cbor(kV1Fixture), "v1.cbor");
+  // the fixture's own bytes: a plain CBOR file as the format-1 code wrote it
+  s.checkpoint = testing::TempDir() + "/v1.cbor";
+  std::filesystem::copy_file(kV1Fixture, s.checkpoint, std::filesystem::copy_options::overwrite_existing);
   const nlohmann::json resumed = run_shear(s);
   const bool bitwise = repeats_the_writer(whole, resumed);
   if (!bitwise)
