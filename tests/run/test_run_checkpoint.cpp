@@ -77,6 +77,11 @@ std::vector<std::uint8_t> bytes_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
 }
+
+void overwrite(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
 }  // namespace
 
 TEST(Checkpoint, IsWrittenGzippedWithPackedColumnsAndOneCopyOfTheGrains) {
@@ -105,8 +110,7 @@ TEST(Checkpoint, APlainCborCheckpointAsWrittenBeforeResumesBitwise) {
   const nlohmann::json whole = run_shear(small_run());
   const std::string path = interrupted("plain.cbor", 3, 0.01);
   const std::vector<std::uint8_t> plain = nlohmann::json::to_cbor(read_checkpoint_file(path));
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(plain.data()),
-                                                                 static_cast<std::streamsize>(plain.size()));
+  overwrite(path, plain);
   ASSERT_FALSE(is_gzip(bytes_of(path)));
   ShearRunSpec s = small_run();
   s.checkpoint = path;
@@ -121,8 +125,7 @@ TEST(Checkpoint, ACorruptCheckpointIsRefusedByName) {
   const std::string path = interrupted("corrupt.cbor", 1, 1e-9);
   std::vector<std::uint8_t> bytes = bytes_of(path);
   bytes.resize(bytes.size() / 2);
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(bytes.data()),
-                                                                 static_cast<std::streamsize>(bytes.size()));
+  overwrite(path, bytes);
   ShearRunSpec s = small_run();
   s.checkpoint = path;
   try {
@@ -169,10 +172,7 @@ ShearRunSpec fixture_run() {
   return s;
 }
 
-nlohmann::json read_cbor(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return nlohmann::json::from_cbor(std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {}));
-}
+nlohmann::json read_cbor(const std::string& path) { return nlohmann::json::from_cbor(bytes_of(path)); }
 
 std::string copy_of(const nlohmann::json& cp, const std::string& name) {
   const std::string path = testing::TempDir() + "/" + name;
