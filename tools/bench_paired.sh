@@ -10,7 +10,9 @@ a=$1 b=$2
 rounds=${3:-5} threads=${4:-1} n=${5:-10000} inum=${6:-0.1} k=${7:-1e-3} nc=${8:-20}
 work=${TMPDIR:-/tmp}/grainflow-bench-paired
 mkdir -p "$work"
-pack="$work/pack_N${n}_K${k}_nc${nc}.json"
+# FIRE's packing, the default since issue 32: a binary from before it makes and accepts only
+# compression's, and refuses this one by its key
+pack="$work/pack_fire_N${n}_K${k}_nc${nc}.json"
 common=(--N "$n" --I "$inum" --K "$k" --nc "$nc" --seed 1 --quiet)
 [ -s "$pack" ] || "$a" bench "${common[@]}" --threads 2 --steps 10 --repeats 1 --warm-strain 0 --prepared-out "$pack" >/dev/null
 rate() {  # BIN: one bench's particle-steps per second and its phases [us/step], as JSON fields

@@ -19,7 +19,7 @@ if ! command -v lmp >/dev/null; then
 fi
 work=${TMPDIR:-/tmp}/grainflow-bench
 mkdir -p "$work"
-pack="$work/pack_N10000_K1e-3_nc76.8.json"
+pack="$work/pack_fire_N10000_K1e-3_nc76.8.json"  # FIRE's, the default since issue 32
 common=(--N 10000 --I 0.1 --K 1e-3 --nc 76.8 --skin 0.2 --seed 1 --quiet)
 if [ ! -s "$pack" ]; then
   build/grainflow bench "${common[@]}" --threads 2 --steps 10 --repeats 1 --warm-strain 0 --prepared-out "$pack" >/dev/null

@@ -30,11 +30,11 @@ esac
 specs=$(mktemp -d)
 trap 'rm -rf "$specs"' EXIT
 n=0
-setting() {  # I K N strain nc skin seeds
+setting() {  # I K N strain nc skin seeds (compression: the preparation its committed records were made by)
   n=$((n + 1))
   cat >"$specs/s$n.json" <<J
 {"name": "speed_vs_error", "grid": {"I": [$1], "K": [$2]},
- "run": {"N": $3, "strain": $4, "nc": $5, "skin": $6, "seeds": [$7]}}
+ "run": {"N": $3, "strain": $4, "nc": $5, "skin": $6, "seeds": [$7], "preparation": "compression"}}
 J
   build/grainflow sweep "$specs/s$n.json" --threads 2 --db "$db" 2>&1 | tail -1
 }

@@ -31,7 +31,7 @@ struct RunFlags {
   std::string size_sampling = "quantiles";
   std::string grain_body = "disk";
   std::string size_law = "diameter";
-  std::string preparation = "compression";
+  std::string preparation = to_string(ShearRunSpec{}.preparation);  // the spec's default, by name
   std::string damping = "per-pair";
   std::string dashpot = "clipped";
   bool quiet = false;

@@ -86,7 +86,14 @@ int reproduce_command(const ReproduceFlags& f) {
     ShearRunSpec s;
     s.inertial_number = 0.01;
     s.softness = 1e-3;
-    s.n = sweep.jobs.empty() ? 1000 : sweep.jobs.front().spec.n;
+    if (!sweep.jobs.empty()) {  // the sweep's cell, step and preparation; its run length is not a snapshot's
+      const ShearRunSpec& job = sweep.jobs.front().spec;
+      s.n = job.n;
+      s.steps_per_collision = job.steps_per_collision;
+      s.preparation = job.preparation;
+    } else {
+      s.n = 1000;
+    }
     s.strain = 2.0;
     s.threads = f.threads;
     s.snapshot = snapshot;

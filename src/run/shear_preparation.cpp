@@ -59,7 +59,7 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
       rep = compress_to_pressure(*sim, 2000.0, health_limits(spec),
                                  spec.counters ? &spec.counters->preparation_steps : nullptr, spec.preparation);
     } catch (const SimulationError& e) {
-      stop_blown_up(*sim, spec, std::string("during compression: ") + e.what());
+      stop_blown_up(*sim, spec, std::string("during the preparation (") + to_string(spec.preparation) + "): " + e.what());
     }
     // hand the packing to the run's law and time step
     if (prep_params.contact.restitution != params.contact.restitution ||

@@ -5,12 +5,12 @@
 # sweep says the same prediction and first-steps rate for each job.
 . "$(dirname "$0")/common.sh"
 
-# (8 strain units, about 4 s: at least 2 progress lines at 0.5 s with room for a faster machine)
+# the default preparation, FIRE, names its steps (8 strain units, about 4 s: at least 2 progress lines at 0.5 s with room for a faster machine)
 "$bin" run --N 1000 --I 0.1 --strain 8 --threads 1 --progress-interval 0.5 --out "$work/r.json" 2>"$work/err"
 rc=$?
 [ "$rc" -eq 0 ] || { say FAIL "run -> rc=$rc: $(cat "$work/err")"; fail=1; }
 first=$(head -1 "$work/err")
-if printf '%s' "$first" | grep -Eq "^grainflow: predicted [0-9.e+]+ particle-steps of preparation \([0-9]+ compression steps\) and [0-9.e+]+ of shear \([0-9]+ steps\)$"; then
+if printf '%s' "$first" | grep -Eq "^grainflow: predicted [0-9.e+]+ particle-steps of preparation \([0-9]+ fire steps\) and [0-9.e+]+ of shear \([0-9]+ steps\)$"; then
   say ok "first line: $first"
 else
   say FAIL "the first line is not the prediction: [$first]"
@@ -24,7 +24,7 @@ if [ "$(grep -n "over the first" "$work/err" | cut -d: -f1)" -gt "$(grep -n "ETA
   say FAIL "a progress line came before the first-steps prediction"
   fail=1
 fi
-prep=$(grep -c "^grainflow: preparing: [0-9]* of about [0-9]* compression steps; .* so far, ETA " "$work/err")
+prep=$(grep -c "^grainflow: preparing: [0-9]* of about [0-9]* fire steps; .* so far, ETA " "$work/err")
 shear=$(grep -c "^grainflow: shearing: [0-9]*% ([0-9]* of [0-9]* steps); .* so far, ETA " "$work/err")
 if [ $((prep + shear)) -ge 2 ] && [ "$shear" -ge 1 ]; then
   say ok "$prep progress lines while preparing, $shear while shearing, e.g. $(grep "shearing:" "$work/err" | tail -1)"

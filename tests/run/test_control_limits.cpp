@@ -17,6 +17,8 @@ TEST(ControlLimits, ErrorsTheHeightControlHasNotSampledAreMarkedApproximate) {
     s.threads = 1;
     s.seed = 6;
     s.response_strain = response_strain;
+    // the trajectory the case below was found on (phi's own n_eff above 20, the control's below)
+    s.preparation = PreparationMethod::Compression;
     return run_shear(s)["observables"];
   };
   // 3 strain units are fewer than 5 response times of 1 strain unit, more than 5 of 0.1

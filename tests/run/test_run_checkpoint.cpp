@@ -169,6 +169,7 @@ const std::set<std::string> kLateParts = {"vortex_size", "C_yy_first_zero", "lon
 ShearRunSpec fixture_run() {
   ShearRunSpec s = small_run();  // the fixture's parameters
   s.threads = 1;
+  s.preparation = PreparationMethod::Compression;  // written before FIRE was the default
   return s;
 }
 

@@ -18,7 +18,7 @@ using namespace grainflow;
 
 namespace {
 
-// a compressed packing of 200 disks at K = 1e-3 sheared at I = 0.1, made once
+// a packing of 200 disks at K = 1e-3 at rest at P, the affine shear of I = 0.1 added, made once
 const Simulation& sheared_packing() {
   static std::unique_ptr<Simulation> sim = [] {
     ShearRunSpec s;
@@ -88,7 +88,8 @@ TEST(HealthCheck, AnOverlapAboveTheLimitIsNamedWithItsGrains) {
 TEST(HealthCheck, AKineticStressFarAboveThePressureIsAnEnergyRunaway) {
   SimParams params = sheared_packing().params();
   Particles p = sheared_packing().particles();
-  for (double& v : p.vy) v *= 1e4;
+  // v_y = +-20 d/t_i: a kinetic stress of phi rho v^2, about 300 P, whatever the packing's own velocities
+  for (std::size_t i = 0; i < p.size(); ++i) p.vy[i] = i % 2 == 0 ? 20.0 : -20.0;
   Simulation sim(params, p, sheared_packing().box());
   const HealthCheck h = check_health(sim, {});
   EXPECT_GT(h.kinetic_stress, 100.0);

@@ -253,11 +253,12 @@ TEST(Preparation, FireBringsThePackingToRestAtPInFewerStepsThanTheCompression) {
   EXPECT_GT(rep.fire_stops, 0);
   EXPECT_LT(rep.steps, old.steps / 2) << "FIRE " << rep.steps << " steps, compression " << old.steps;
   EXPECT_GT(rep.solid_fraction, 0.75);  // jammed: the frictional packing at K = 1e-3 is near 0.79
-  ShearRunSpec s;
-  EXPECT_FALSE(run_parameters(s).contains("preparation"));  // existing records keep their keys
-  s.preparation = PreparationMethod::Fire;
+  ShearRunSpec s;  // FIRE is the default, and says so in the key
   EXPECT_EQ(run_parameters(s)["preparation"], "fire");
   EXPECT_EQ(packing_key(s)["preparation"], "fire");
+  s.preparation = PreparationMethod::Compression;
+  EXPECT_FALSE(run_parameters(s).contains("preparation"));  // the records made before FIRE keep their keys
+  EXPECT_FALSE(packing_key(s).contains("preparation"));
   EXPECT_THROW(preparation_method_from_string("quench", "--preparation"), InputError);
 }
 

@@ -12,6 +12,7 @@ ShearRunSpec spec_of(std::size_t n, int replicas = 1) {
   s.inertial_number = 0.1;
   s.strain = 2.0;
   s.replicas = replicas;
+  s.preparation = PreparationMethod::Compression;  // the tests name its steps; FIRE's beside them
   return s;
 }
 using Clock = RunWatch::Clock;

@@ -44,9 +44,10 @@ struct ShearRunSpec {
   SizeSampling size_sampling = SizeSampling::Quantiles;  // how the N diameters sample that law
   GrainBody grain_body = GrainBody::Disk;                // a variant (issue 21): sphere masses and moments
   SizeLaw size_law = SizeLaw::UniformDiameter;           // a variant (issue 21): uniform in area
-  // how the packing is brought to rest at P (preparation.hpp); Compression until issue 32's
-  // test that the sheared state does not remember it is in (docs/performance.md "Large cells")
-  PreparationMethod preparation = PreparationMethod::Compression;
+  // how the packing is brought to rest at P (preparation.hpp): FIRE since issue 32's test found
+  // the sheared state does not remember it (docs/performance.md "Large cells"); a record without
+  // the key was prepared by Compression (run_parameters)
+  PreparationMethod preparation = PreparationMethod::Fire;
   bool single_damping = false;       // a variant (issue 21): every pair the dashpot of two mean grains
   bool unclipped_dashpot = false;    // a variant (issue 21): the normal dashpot may pull
   double tangential_damping = 0.0;   // a variant (issue 21): gamma_t / gamma_n, 0 for none
