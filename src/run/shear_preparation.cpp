@@ -4,7 +4,6 @@
 #include <chrono>
 
 #include "grainflow/core/input_error.hpp"
-#include "grainflow/core/stop_request.hpp"
 #include "grainflow/run/blow_up.hpp"
 #include "grainflow/sim/health_check.hpp"
 #include "grainflow/sim/state_io.hpp"
@@ -58,16 +57,10 @@ std::unique_ptr<Simulation> prepare_shear(const ShearRunSpec& spec, nlohmann::js
     CompressionReport rep;
     try {
       rep = compress_to_pressure(*sim, 2000.0, health_limits(spec),
-                                 spec.counters ? &spec.counters->preparation_steps : nullptr, spec.preparation,
-                                 &stop_requested());
+                                 spec.counters ? &spec.counters->preparation_steps : nullptr, spec.preparation);
     } catch (const SimulationError& e) {
       stop_blown_up(*sim, spec, std::string("during the preparation (") + to_string(spec.preparation) + "): " + e.what());
     }
-    // a signal: stop now, not after the preparation (only the shear is checkpointed; its wall
-    // limit is left to the shear, or a preparation longer than the limit would never end)
-    if (rep.stopped)
-      throw RunInterrupted("stopped by a signal during the preparation, at its step " + std::to_string(rep.steps) +
-                           " (a preparation is not checkpointed: the job starts it again)");
     // hand the packing to the run's law and time step
     if (prep_params.contact.restitution != params.contact.restitution ||
         prep_params.steps_per_collision != params.steps_per_collision) {

@@ -152,8 +152,7 @@ double rms_force(const Simulation& sim) {
 }  // namespace
 
 CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits,
-                                       std::atomic<std::int64_t>* steps_done, PreparationMethod method,
-                                       const std::atomic<bool>* stop) {
+                                       std::atomic<std::int64_t>* steps_done, PreparationMethod method) {
   const bool fire = method == PreparationMethod::Fire;
   sim.set_shear_rate(0.0);
   sim.set_control(CellControl::IsotropicXY);
@@ -179,12 +178,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
       const Stress s = sim.stress();
       sxx += s.xx;
       syy += s.yy;
-      if (stop && k % 64 == 63 && stop->load(std::memory_order_relaxed)) {
-        rep.stopped = true;
-        break;
-      }
     }
-    if (rep.stopped) break;
     rep.sigma_xx_over_P = sxx / static_cast<double>(window_steps) / target;
     rep.sigma_yy_over_P = syy / static_cast<double>(window_steps) / target;
     rep.kinetic_energy_per_grain = sim.kinetic_energy() / static_cast<double>(sim.particles().size());

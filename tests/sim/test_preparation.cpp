@@ -315,26 +315,3 @@ TEST(Preparation, FireTakesOutTheLongWavesThatTheDashpotsDampTheLessTheLongerThe
   RecordProperty("fire_L", std::to_string(short_fire));
   RecordProperty("fire_2L", std::to_string(long_fire));
 }
-
-// A raised stop ends either method within 64 steps, unfinished, where a whole preparation of
-// this gas takes thousands: a job told to stop does not finish a large cell's preparation first.
-TEST(Preparation, ARaisedStopEndsThePreparationWithin64Steps) {
-  for (PreparationMethod method : {PreparationMethod::Compression, PreparationMethod::Fire}) {
-    PackingSpec spec;
-    spec.n = 300;
-    spec.seed = 2;
-    RandomGas gas = random_gas(spec, 1.0);
-    Simulation sim(SimParams{}, std::move(gas.grains), gas.box);
-    const std::atomic<bool> stop{true};
-    const CompressionReport rep = compress_to_pressure(sim, 500.0, {}, nullptr, method, &stop);
-    EXPECT_TRUE(rep.stopped) << to_string(method);
-    EXPECT_FALSE(rep.converged) << to_string(method);
-    EXPECT_EQ(rep.steps, 64) << to_string(method);
-    const std::atomic<bool> go{false};
-    RandomGas same = random_gas(spec, 1.0);
-    Simulation again(SimParams{}, std::move(same.grains), same.box);
-    const CompressionReport whole = compress_to_pressure(again, 500.0, {}, nullptr, method, &go);
-    EXPECT_TRUE(whole.converged && !whole.stopped) << to_string(method);
-    EXPECT_GT(whole.steps, 1000) << to_string(method);
-  }
-}

@@ -84,7 +84,6 @@ struct CompressionReport {
   double rms_force_over_Pd = 0.0;                       // sqrt(<|F_i|^2>) / (P d), the net contact force on a grain
   std::int64_t fire_stops = 0;                          // FIRE's uphill stops (Fire only)
   bool converged = false;
-  bool stopped = false;  // `stop` was raised: the packing is unfinished
 };
 
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
@@ -95,13 +94,10 @@ struct CompressionReport {
 // - Fire: windows of 1 t_i; at rest when the rms net force on a grain is < kFireForceTolerance P d.
 // The state's health is checked every window: a blow-up throws SimulationError with the
 // diagnostic. If `steps_done` is given, the steps made so far are stored in it after every
-// step (for a watcher on another thread). If `stop` is given and raised (a signal), it returns
-// within 64 steps with `stopped` set: a large cell's preparation lasts minutes, and a job told
-// to stop must not hold its node that long.
+// step (for a watcher on another thread).
 CompressionReport compress_to_pressure(Simulation& sim, double max_time = 2000.0, const HealthLimits& limits = {},
                                        std::atomic<std::int64_t>* steps_done = nullptr,
-                                       PreparationMethod method = PreparationMethod::Compression,
-                                       const std::atomic<bool>* stop = nullptr);
+                                       PreparationMethod method = PreparationMethod::Compression);
 
 // Start shearing at rate gd: the affine velocity profile gd (y - Ly/2) e_x and the mean
 // rotation -gd/2 are added to the grains (unless from_rest: then the grains start at rest and
