@@ -2,7 +2,9 @@
 # The hard cases of docs/robustness.md at full size, one `grainflow run` each, then a table of
 # the outcomes (exit status, stationarity, sigma_yy/P, phi, F, mu_eff, worst overlap, kinetic
 # stress, wall time). About 15 minutes on 2 cores. Usage: tools/hard_cases.sh [OUTDIR]
-# (default results/hard_cases); the table goes to standard output and OUTDIR/table.md.
+# (default results/hard_cases); the table goes to standard output and OUTDIR/table.md. The runs
+# take the default preparation, FIRE since 2026-12-24; docs/robustness.md's table was made by
+# the compression (add --preparation compression to each run to repeat it).
 set -u
 cd "$(dirname "$0")/.."
 bin=build/grainflow

@@ -5,6 +5,8 @@
 #   tools/record_set.sh OLD_BIN old/ && tools/record_set.sh build/grainflow new/ && tools/record_set.sh --diff old/ new/
 # (--diff-new-fields: keys that only the new set has, a measurement added, are not differences)
 # (tools/record_diff.py: every field bitwise, apart from wall times, dates and the commit). About 2 minutes on 2 cores.
+# A binary from before FIRE became the default preparation (2026-12-24) against one after it
+# differs in every record (the smoke grid and `run` follow the default).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 if [ "$1" = "--diff" ] || [ "$1" = "--diff-new-fields" ]; then

@@ -71,7 +71,7 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
       ->capture_default_str();
   cmd.add_option("--prepared-in", s.prepared_in,
                  "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
-  cmd.add_option("--prepared-out", s.prepared_out, "save the compressed packing (JSON) for reuse");
+  cmd.add_option("--prepared-out", s.prepared_out, "save the packing at rest at P (JSON) for reuse");
   cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
 }
 

@@ -73,7 +73,7 @@ TEST(SweepSpec, APointsOwnRunSettingsReplaceTheSweepsForThatPointOnly) {
   EXPECT_EQ(s.jobs[2].spec.seed, 3u);
   EXPECT_EQ(s.jobs[2].spec.n, 500u);  // what the point does not name is the sweep's
   EXPECT_EQ(s.jobs[2].spec.target_error, 0.01);
-  // 60 strain units cost (15 t_i of compression + 120 of shear) / (15 + 30) = 3x the 15 at I = 0.5
+  // 60 strain units cost (FIRE's preparation, 10 t_i at 2.5x the run's step, + 120 t_i of shear) / (the same + 30): 3.6x the 15 at I = 0.5
   EXPECT_GT(s.jobs[2].predicted_cost, 2.5 * parse_sweep(nlohmann::json::parse(R"({"name": "t",
       "points": [{"I": 0.5, "K": 1e-3}], "run": {"N": 500, "target_error": 0.01, "max_strain": 15}})"),
                                                         "x")

@@ -19,7 +19,7 @@ namespace grainflow {
 // How far a run has got, for a watcher on another thread (relaxed atomics: each is a count
 // that only grows during a run; run_shear resets them when it starts).
 struct RunCounters {
-  std::atomic<std::int64_t> preparation_steps{0};  // compression steps done
+  std::atomic<std::int64_t> preparation_steps{0};  // preparation steps done
   std::atomic<std::int64_t> shear_steps{0};        // shear steps done (counting those before a checkpoint)
   std::atomic<std::int64_t> shear_steps_max{0};    // the shear's steps at most; 0 until it starts
   std::atomic<int> runs_done{0};                   // runs finished (replicas count one each)

@@ -16,7 +16,7 @@ namespace grainflow {
 
 struct RunCostPrediction {
   double preparation_steps = 0.0;           // preparation steps of one run, by `preparation`
-  const char* preparation = "compression";  // the preparation's method, to name its steps
+  const char* preparation = "";             // the preparation's method, to name its steps (set with them)
   double shear_steps = 0.0;                 // shear steps of one run (at most, for a target-error run)
   double n = 0.0;                           // grains
   int runs = 1;                             // replicas

@@ -28,11 +28,11 @@ SweepSpec load_sweep(const std::string& path);
 // The result-relevant parameters of a run, canonically ordered: the database key.
 nlohmann::json job_parameters(const ShearRunSpec& s);
 
-// Predicted particle-steps of a job: N (steps of compression + steps of shear), with
-// dt = t_c(two d = 0.8 disks) / n_c, a compression of 22 + 12 log10(N / 10^3) t_i (at least
-// 15; measured: 22.0 t_i at N = 10^3, 34.0 at 10^4, more than 45.5 at 10^5) and the shear
-// strain / (I dt). For a target-error run the upper bound max_strain is used; a run from a
-// saved packing (prepared_in) has no compression.
+// Predicted particle-steps of a job: N (steps of preparation + steps of shear), the preparation's
+// time in t_i by its method (predicted_preparation_steps says how it was measured) at its own
+// step, and the shear strain / (I dt) with dt = t_c(two d = 0.8 disks) / n_c. For a
+// target-error run the upper bound max_strain is used; a run from a saved packing
+// (prepared_in) has no preparation.
 double predicted_particle_steps(const ShearRunSpec& s);
 // its two parts, in steps
 double predicted_preparation_steps(const ShearRunSpec& s);
