@@ -117,10 +117,15 @@ def line_with_x_errors(x, y, ex, ey):
         a = float((w * (y - b * x)).sum() / w.sum())
         return float((w * (y - a - b * x) ** 2).sum())
     b0 = weighted_line(x, y, ey)[1]
-    b = optimize.minimize_scalar(chi2, bracket=(b0 - 1.0, b0 + 1.0)).x
+    # bounded: where x spreads no more than its errors, the chi2 keeps falling as |b| grows (all
+    # the scatter goes into b^2 ex^2) and the slope has no minimum; None then
+    span = 50.0 * max(1.0, abs(b0))
+    b = optimize.minimize_scalar(chi2, bounds=(b0 - span, b0 + span), method="bounded").x
     h = 1e-3 * max(1.0, abs(b))
     curvature = (chi2(b + h) - 2.0 * chi2(b) + chi2(b - h)) / h**2
     dof = len(x) - 2
+    if not curvature > 0.0 or abs(b - b0) > 0.99 * span:
+        return None
     return float(b), math.sqrt(2.0 / curvature * max(1.0, chi2(b) / dof)), chi2(b), dof
 
 
@@ -265,9 +270,14 @@ def exponents(groups, k):
                 pts.append((math.log(z[0]), math.log(d[0]), fit_error(z) / z[0], fit_error(d) / d[0]))
         if len(pts) >= 3:
             x, y, ex, ey = (np.array(c) for c in zip(*pts))
-            b, err, chi2, dof = line_with_x_errors(x, y, ex, ey)
-            out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | {b:+.3f} ± {err:.3f} "
-                       f"| {interval(b, err, dof)} | +1.00 (Kharel & Rognon, D ~ l d gd) | {chi2 / dof:.2f} |")
+            fit = line_with_x_errors(x, y, ex, ey)
+            if fit is None:
+                out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | no slope: the length spreads "
+                           f"no more than its errors | - | +1.00 (Kharel & Rognon, D ~ l d gd) | - |")
+            else:
+                b, err, chi2, dof = fit
+                out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | {b:+.3f} ± {err:.3f} "
+                           f"| {interval(b, err, dof)} | +1.00 (Kharel & Rognon, D ~ l d gd) | {chi2 / dof:.2f} |")
     out.append("")
     return out
 
