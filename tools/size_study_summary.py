@@ -272,12 +272,12 @@ def exponents(groups, k):
             x, y, ex, ey = (np.array(c) for c in zip(*pts))
             fit = line_with_x_errors(x, y, ex, ey)
             if fit is None:
-                out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | no slope: the length spreads "
-                           f"no more than its errors | - | +1.00 (Kharel & Rognon, D ~ l d gd) | - |")
+                slope, quality = "no slope: the length spreads no more than its errors | -", "-"
             else:
                 b, err, chi2, dof = fit
-                out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | {b:+.3f} ± {err:.3f} "
-                           f"| {interval(b, err, dof)} | +1.00 (Kharel & Rognon, D ~ l d gd) | {chi2 / dof:.2f} |")
+                slope, quality = f"{b:+.3f} ± {err:.3f} | {interval(b, err, dof)}", f"{chi2 / dof:.2f}"
+            out.append(f"| {n} | D/(d^2 gd) against the zero of C_yy | {len(pts)} | {slope} "
+                       f"| +1.00 (Kharel & Rognon, D ~ l d gd) | {quality} |")
     out.append("")
     return out
 
