@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/fit/compare.hpp"
+#include "grainflow/run/cell_ringing.hpp"
 #include "grainflow/run/finite_size.hpp"
 #include "grainflow/sim/state_io.hpp"
 #include "grainflow/sweep/results_database.hpp"
@@ -100,7 +101,8 @@ int db_merge(const DbFlags& f) {
 }
 
 int db_export_csv(const DbFlags& f) {
-  const nlohmann::json db = read_existing_database(f.db, "DB");
+  // --full: every record read whole, so that a record older than its cell_ringing block gets it from its psi curve
+  const nlohmann::json db = read_existing_database(f.db, "DB", f.full ? RecordParts::full : RecordParts::summary);
   const std::vector<std::string> obs = {"F",
                                         "F_abs",
                                         "mean_abs_fy",
@@ -121,6 +123,8 @@ int db_export_csv(const DbFlags& f) {
                                         "dv_local_over_gd"};
   std::string csv = "I,K,N,seed,strain,status";
   for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
+  const std::vector<std::string> ringing = {"period", "period_stderr", "weight", "weight_stderr", "weight_all_peaks", "weight_all_peaks_stderr", "affine_shear_period"};
+  for (const auto& c : ringing) csv += ",ringing_" + c;
   csv += "\n";
   for (const auto& r : db["records"]) {
     const auto& p = r["parameters"];
@@ -134,6 +138,12 @@ int db_export_csv(const DbFlags& f) {
         const bool have = is_completed(r) && !r["result"]["observables"][o][part].is_null();
         csv += have ? "," + std::to_string(r["result"]["observables"][o][part].get<double>()) : ",";
       }
+    }
+    // the cell's ringing (run/cell_ringing.hpp): empty where psi has no peak or the record lacks the block
+    const nlohmann::json ring = is_completed(r) ? record_cell_ringing(r["result"]) : nlohmann::json::object();
+    for (const auto& c : ringing) {
+      const bool have = ring.value("found", false) && ring.contains(c) && ring[c].is_number();
+      csv += have ? "," + std::to_string(ring[c].get<double>()) : ",";
     }
     csv += "\n";
   }
@@ -191,6 +201,9 @@ std::vector<Command> add_db_commands(CLI::App& app) {
   CLI::App* csv = db->add_subcommand("export-csv", "observables of every record as CSV");
   csv->add_option("DB", f->db, "database")->required();
   csv->add_option("--out", f->out, "CSV path (default: standard output)");
+  csv->add_flag("--full", f->full,
+                "read every record whole: a record written before its cell_ringing block (2026-12-24) gets the "
+                "ringing columns from its psi curve");
   CLI::App* compare = db->add_subcommand(
       "compare", "two databases of one grid: z per state point and observable, the fitted laws' intervals, a verdict");
   compare->add_option("A", f->db, "database, e.g. the committed reference results/reference/quick.json")->required();

@@ -4,6 +4,7 @@
 #include <ctime>
 
 #include "grainflow/core/version.hpp"
+#include "grainflow/run/cell_ringing.hpp"
 #include "grainflow/run/control_limits.hpp"
 #include "grainflow/run/observable_estimate.hpp"
 #include "grainflow/run/paper_measurements.hpp"
@@ -81,6 +82,8 @@ nlohmann::json run_record(const ShearRunSpec& spec, const RunStart& start, const
   out["measurement_wall_s"] = m.wall_seconds();
   out["measurement_fraction"] = m.wall_seconds() / outcome.wall_s;
   out["measurement_wall_s_by_part"] = m.wall_seconds_by_part();
+  // after observables and derived: it reads Z, k_n, k_t and rho from them
+  out["cell_ringing"] = cell_ringing(out, sim.box().lx());
   return out;
 }
 

@@ -1,0 +1,38 @@
+#pragma once
+// The strongest oscillation in a normalised correlation function c(t), sampled at lags k dt
+// (k = 0 .. n-1): the peak of its cosine transform, the power spectrum of the signal behind it
+// (Wiener-Khinchin),
+//   S(omega) = dt [c_0 + 2 sum_{k>=1} w_k c_k cos(omega k dt)],  w_k = cos^2(pi k / (2 n)),
+// a half Hann taper, so that the cut at the last lag does not ring. Since w_0 = 1,
+// (1/pi) int_0^{pi/dt} S domega = c_0: S spreads c's variance over the frequencies, and the
+// peak's `weight` is its share of c_0, read as a Lorentzian's above a straight baseline between
+// the band's edges (the minima of S either side), i.e. what the smooth decay would not give.
+#include <cstddef>
+#include <vector>
+
+namespace grainflow {
+
+struct SpectralPeak {
+  bool found = false;   // S has a local maximum inside [min_period, max_period]
+  double period = 0.0;  // 2 pi / omega at the maximum [the unit of dt]
+  double weight = 0.0;  // the peak's share of c_0 (height above the baseline x half width)
+  double band_low_period = 0.0, band_high_period = 0.0;  // the band's edges as periods
+};
+
+// S at each omega
+std::vector<double> cosine_spectrum(const std::vector<double>& c, double dt, const std::vector<double>& omega);
+
+// every local maximum of S with its period in [min_period, max_period], the largest weight first,
+// on a grid four times finer than the taper's resolution 2 pi / (n dt)
+std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, double min_period, double max_period);
+
+// the first of them: the local maximum of S of largest weight with its period in [min_period, max_period], on a grid
+// four times finer than the taper's resolution 2 pi / (n dt)
+SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, double min_period, double max_period);
+
+// the same peak read again from another estimate of c (a jackknife replicate): the local maximum
+// of S inside `near`'s band nearest its period, its weight over the same band; found = false
+// if S has none there
+SpectralPeak oscillation_near(const std::vector<double>& c, double dt, const SpectralPeak& near);
+
+}  // namespace grainflow

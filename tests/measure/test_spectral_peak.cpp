@@ -1,0 +1,88 @@
+// The strongest oscillation of a correlation function: its period and its share of the variance
+// on curves of known make-up, and S's integral is c(0) whatever c is.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <utility>
+#include <numbers>
+
+#include "grainflow/measure/spectral_peak.hpp"
+
+using namespace grainflow;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+// (1 - a) e^{-t/tau} + a e^{-t/tau_r} cos(2 pi t / period), at lags k dt
+std::vector<double> decay_and_ringing(double a, double tau, double period, double tau_r, double dt, std::size_t n) {
+  std::vector<double> c(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    c[k] = (1.0 - a) * std::exp(-t / tau) + a * std::exp(-t / tau_r) * std::cos(2.0 * kPi * t / period);
+  }
+  return c;
+}
+}  // namespace
+
+TEST(SpectralPeak, TheSpectrumIntegratesToTheVarianceAtLagZero) {
+  const double dt = 0.2;
+  const std::vector<double> c = decay_and_ringing(0.4, 5.0, 10.9, 40.0, dt, 801);
+  std::vector<double> omega;
+  const std::size_t points = 20000;
+  for (std::size_t i = 0; i <= points; ++i) omega.push_back(kPi / dt * static_cast<double>(i) / static_cast<double>(points));
+  const std::vector<double> s = cosine_spectrum(c, dt, omega);
+  double integral = 0.0;
+  for (std::size_t i = 0; i < points; ++i) integral += 0.5 * (s[i] + s[i + 1]) * (omega[i + 1] - omega[i]);
+  EXPECT_NEAR(integral / kPi, c[0], 1e-6);
+}
+
+TEST(SpectralPeak, FindsARingingsPeriodAndItsShare) {
+  // the shape of psi at 4x10^4 grains, I = 0.002 (period 10.9 t_i), and weaker ones: the
+  // straight baseline under the peak sits above the decay's convex tail, so a weak ring reads low
+  for (auto [a, tolerance] : {std::pair{0.6, 0.1}, std::pair{0.4, 0.1}, std::pair{0.2, 0.2}, std::pair{0.1, 0.3}}) {
+    const double dt = 0.2;
+    const std::vector<double> c = decay_and_ringing(a, 5.0, 10.9, 40.0, dt, 801);
+    const SpectralPeak p = strongest_oscillation(c, dt, 4 * dt, 80.0);
+    ASSERT_TRUE(p.found) << a;
+    EXPECT_NEAR(p.period, 10.9, 0.02 * 10.9) << a;
+    EXPECT_NEAR(p.weight, a, tolerance * a) << a;
+    EXPECT_LT(p.band_low_period, 10.9);
+    EXPECT_GT(p.band_high_period, 10.9);
+    // a replicate of the same curve reads the same peak in the same band
+    const SpectralPeak again = oscillation_near(c, dt, p);
+    ASSERT_TRUE(again.found);
+    EXPECT_NEAR(again.period, p.period, 1e-9);
+  }
+}
+
+TEST(SpectralPeak, APlainDecayHasNoPeak) {
+  const double dt = 0.2;
+  EXPECT_FALSE(strongest_oscillation(decay_and_ringing(0.0, 5.0, 10.9, 40.0, dt, 801), dt, 4 * dt, 80.0).found);
+  // nor two decays
+  std::vector<double> c(801);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    c[k] = 0.5 * std::exp(-0.2 * t) + 0.5 * std::exp(-0.02 * t);
+  }
+  EXPECT_FALSE(strongest_oscillation(c, dt, 4 * dt, 80.0).found);
+}
+
+TEST(SpectralPeak, TwoRingsAreTwoPeaksTheStrongerFirst) {
+  // the cell's first two shear waves, as 1.6x10^5 grains' psi at I = 0.01 held them (21 and 10.6 t_i)
+  const double dt = 0.0875;
+  std::vector<double> c(801);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    c[k] = 0.7 * std::exp(-t / 3.0) + 0.2 * std::exp(-t / 30.0) * std::cos(2.0 * kPi * t / 21.0) +
+           0.1 * std::exp(-t / 30.0) * std::cos(2.0 * kPi * t / 10.6);
+  }
+  const std::vector<SpectralPeak> peaks = oscillations(c, dt, 4 * dt, 35.0);
+  ASSERT_GE(peaks.size(), 2u);
+  EXPECT_NEAR(peaks[0].period, 21.0, 0.03 * 21.0);
+  EXPECT_NEAR(peaks[1].period, 10.6, 0.03 * 10.6);
+  EXPECT_NEAR(peaks[0].weight, 0.2, 0.3 * 0.2);
+  // a weak ring on the flank of a stronger one reads low (the straight baseline): 0.052 for 0.1
+  EXPECT_GT(peaks[1].weight, 0.4 * 0.1);
+  EXPECT_LT(peaks[1].weight, 1.2 * 0.1);
+  for (std::size_t k = 2; k < peaks.size(); ++k) EXPECT_LT(peaks[k].weight, 0.01);  // nothing else rings
+}

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The cell's standing shear waves in each record's psi (docs/model.md section 16, "The cell's
+standing shear waves"): the strongest peak's period against the affine shear wave's L_x / c_t,
+its weight (its share of <v_y^2>, hence of dv^2), the weight of every peak, and dv without them.
+
+    /usr/bin/python3 tools/ringing_table.py [--grainflow build/grainflow] DB...
+
+The numbers are grainflow's own: `grainflow db export-csv --full` computes each record's
+cell_ringing block (run/cell_ringing.cpp), from its psi curve where the record is older than the
+block (then without errors). Records with no peak of weight 0.01 or more show "-".
+"""
+import argparse
+import csv
+import io
+import math
+import subprocess
+import sys
+
+
+def number(row, key):
+    v = row.get(key, "")
+    return float(v) if v not in ("", None) else None
+
+
+def fmt(v, digits=3, err=None):
+    if v is None:
+        return "-"
+    s = f"{v:.{digits}g}" if abs(v) < 1e4 else f"{v:.3e}"
+    return s + (f" +- {err:.2g}" if err is not None else "")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grainflow", default="build/grainflow")
+    ap.add_argument("dbs", nargs="+")
+    args = ap.parse_args()
+    rows = []
+    for db in args.dbs:
+        out = subprocess.run([args.grainflow, "db", "export-csv", db, "--full"], check=True, capture_output=True, text=True)
+        rows += [r for r in csv.DictReader(io.StringIO(out.stdout)) if r["status"] == "completed"]
+    rows.sort(key=lambda r: (float(r["K"]), float(r["I"]), int(r["N"]), int(r["seed"])))
+    print("| K | I | N | seed | Z | period [t_i] | L_x/c_t [t_i] | ratio | weight | all peaks | dv/(gd d) | dv sqrt(1 - all) | Psi gd |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        t, t_aff = number(r, "ringing_period"), number(r, "ringing_affine_shear_period")
+        w, w_all, dv = number(r, "ringing_weight"), number(r, "ringing_weight_all_peaks"), number(r, "dv_over_gd")
+        rest = dv * math.sqrt(1.0 - w_all) if dv is not None and w_all is not None and w_all < 1.0 else None
+        ratio = t / t_aff if t is not None and t_aff else None
+        print(f"| {float(r['K']):g} | {float(r['I']):g} | {r['N']} | {r['seed']} | {fmt(number(r, 'Z'), 4)} "
+              f"| {fmt(t, 4, number(r, 'ringing_period_stderr'))} | {fmt(t_aff, 4)} | {fmt(ratio, 3)} "
+              f"| {fmt(w, 3, number(r, 'ringing_weight_stderr'))} | {fmt(w_all, 3, number(r, 'ringing_weight_all_peaks_stderr'))} "
+              f"| {fmt(dv, 4)} | {fmt(rest, 4)} | {fmt(number(r, 'Psi_gd'), 3)} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
