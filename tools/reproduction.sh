@@ -34,6 +34,9 @@ done
 # issue 33's size study (K = 1e-3, I = 0.001-0.1, N = 10^4 and up: results/size-study/README.md)
 study=(results/size-study/*.gfdb)
 [ -e "${study[0]}" ] && { echo; /usr/bin/python3 tools/size_study_summary.py "${study[@]}"; } >>results/reproduction/size-table.md
+# the cell's standing shear waves in each record's psi (docs/model.md section 16)
+[ -e "${study[0]}" ] && { echo; echo "## The cell's standing shear waves in psi (tools/ringing_table.py)"; echo
+  /usr/bin/python3 tools/ringing_table.py "${study[@]}"; } >>results/reproduction/size-table.md
 echo "reproduction: results/reproduction/table.md and size-table.md" >&2
 # the paper's laws against the standard model on the paper grid (committed, complete) and
 # against the variants closest to the paper (docs/reproduction.md)
