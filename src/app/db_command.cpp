@@ -125,6 +125,7 @@ int db_export_csv(const DbFlags& f) {
   for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
   const std::vector<std::string> ringing = {"period", "period_stderr", "weight", "weight_stderr", "weight_all_peaks", "weight_all_peaks_stderr", "affine_shear_period"};
   for (const auto& c : ringing) csv += ",ringing_" + c;
+  csv += ",ringing_significant,ringing_band_clipped";
   csv += "\n";
   for (const auto& r : db["records"]) {
     const auto& p = r["parameters"];
@@ -144,6 +145,10 @@ int db_export_csv(const DbFlags& f) {
     for (const auto& c : ringing) {
       const bool have = ring.value("found", false) && ring.contains(c) && ring[c].is_number();
       csv += have ? "," + std::to_string(ring[c].get<double>()) : ",";
+    }
+    for (const char* flag : {"significant", "band_clipped"}) {  // 1 or 0; empty where not known
+      const bool have = ring.value("found", false) && ring.contains(flag) && ring[flag].is_boolean();
+      csv += have ? (ring[flag].get<bool>() ? ",1" : ",0") : ",";
     }
     csv += "\n";
   }

@@ -15,7 +15,8 @@ std::vector<double> cosine_spectrum(const std::vector<double>& c, double dt, con
   }
   std::vector<double> s(omega.size(), 0.0);
   for (std::size_t i = 0; i < omega.size(); ++i) {
-    // cos(omega k dt) by the rotation recurrence: one sin and cos an omega, not n
+    // cos(omega k dt) by the rotation recurrence: one sin and cos an omega, not n (its drift
+    // over 800 lags is about 800 epsilon)
     const double c1 = std::cos(omega[i] * dt), s1 = std::sin(omega[i] * dt);
     double ck = 1.0, sk = 0.0, sum = 0.0;
     for (std::size_t k = 1; k < n; ++k) {
@@ -43,58 +44,51 @@ Grid spectrum_between(const std::vector<double>& c, double dt, double omega_lo, 
   return g;
 }
 
-// The peak at m's share of c_0, as a Lorentzian's: S - baseline = H / (1 + ((omega - omega_0) /
-// gamma)^2) holds (1/pi) int = H gamma, the ringing a e^{-t/tau} cos(omega_0 t) having H = a tau and
-// gamma = 1/tau. H is read at m and gamma as the half width at half H on either side (the mean
-// of the sides that reach it inside the band [lo, hi]), the baseline straight between S(lo)
-// and S(hi). It reads 0.619, 0.394, 0.179 and 0.077 for rings of 0.6, 0.4, 0.2 and 0.1 beside a
-// decay as psi's (the baseline sits above the decay's convex tail, so a weak ring reads low);
-// integrating S - baseline over the band instead cut the Lorentzian's tails: 0.29 for 0.4, 0.05
-// for 0.1 (test SpectralPeak.FindsARingingsPeriodAndItsShare).
-double lorentzian_weight(const Grid& g, std::size_t lo, std::size_t hi, std::size_t m) {
-  const double w_lo = g.omega[lo], w_hi = g.omega[hi], s_lo = g.s[lo], s_hi = g.s[hi];
-  auto excess = [&](std::size_t i) {
-    return hi == lo ? 0.0 : g.s[i] - (s_lo + (s_hi - s_lo) * (g.omega[i] - w_lo) / (w_hi - w_lo));
-  };
+// S above the straight baseline between S at grid points lo and hi (the band's edges)
+struct Excess {
+  const Grid& g;
+  std::size_t lo, hi;
+  double operator()(std::size_t i) const {
+    const double w_lo = g.omega[lo], w_hi = g.omega[hi];
+    return g.s[i] - (g.s[lo] + (g.s[hi] - g.s[lo]) * (g.omega[i] - w_lo) / (w_hi - w_lo));
+  }
+};
+
+// The peak at m inside the band [lo, hi] (lo < m < hi), its share of c_0 read as a Lorentzian's:
+// S - baseline = H / (1 + ((omega - omega_0) / gamma)^2) holds (1/pi) int = H gamma, the ring
+// a e^{-t/tau_r} cos(omega_0 t) having H = a tau_r and gamma = 1/tau_r. H is read at the maximum
+// and gamma as the mean half width at half H of the two sides (the excess is 0 at both band
+// edges, so both reach it). A ring is a Lorentzian only while it dies out inside the taper:
+// beside a decay as psi's (a e^{-t/5} + ring, a = 0.2-0.6, period 10.9, window n dt = 160) it reads
+// 0.41-0.71 of the ring's weight for tau_r = n dt / 16, 0.77-0.91 for n dt / 8, 0.99-1.06 for
+// n dt / 4, 1.18-1.22 for n dt / 2, and up to pi/2 for a ring that does not decay, which takes the
+// taper's shape (test SpectralPeak.TheWeightIsALorentziansForRingsShorterThanTheWindow). The
+// rings measured live 15-40 t_i against windows of 70-157 t_i (docs/model.md section 16).
+SpectralPeak peak_in_band(const Grid& g, std::size_t lo, std::size_t hi, std::size_t m) {
+  const Excess excess{g, lo, hi};
   const double h = excess(m);
-  if (!(h > 0.0)) return 0.0;
-  double widths = 0.0;
-  int sides = 0;
+  double width = 0.0;
   for (std::size_t i = m; i > lo; --i)  // below the peak
     if (excess(i - 1) <= 0.5 * h) {
       const double f = (excess(i) - 0.5 * h) / (excess(i) - excess(i - 1));
-      widths += g.omega[m] - (g.omega[i] - f * (g.omega[i] - g.omega[i - 1]));
-      ++sides;
+      width += g.omega[m] - (g.omega[i] - f * (g.omega[i] - g.omega[i - 1]));
       break;
     }
   for (std::size_t i = m; i < hi; ++i)  // above it
     if (excess(i + 1) <= 0.5 * h) {
       const double f = (excess(i) - 0.5 * h) / (excess(i) - excess(i + 1));
-      widths += (g.omega[i] + f * (g.omega[i + 1] - g.omega[i])) - g.omega[m];
-      ++sides;
+      width += (g.omega[i] + f * (g.omega[i + 1] - g.omega[i])) - g.omega[m];
       break;
     }
-  const double gamma = sides > 0 ? widths / sides : 0.5 * (w_hi - w_lo);
-  return h * gamma;
-}
-
-// the maximum's frequency between grid points: the parabola through S at m - 1, m, m + 1 (the
-// grid's step is 1.7% of the period at psi's 4x10^4-grain ringing; all seeds read the same point)
-double refined_omega(const Grid& g, std::size_t m) {
-  const double a = g.s[m - 1], b = g.s[m], c = g.s[m + 1], curvature = a - 2.0 * b + c;
-  const double shift = curvature < 0.0 ? 0.5 * (a - c) / curvature : 0.0;
-  return g.omega[m] + shift * (g.omega[m + 1] - g.omega[m]);
-}
-
-// the peak at grid point m, its band between the nearest minima either side
-SpectralPeak peak_at(const Grid& g, std::size_t m) {
-  std::size_t lo = m, hi = m;
-  while (lo > 0 && g.s[lo - 1] <= g.s[lo]) --lo;
-  while (hi + 1 < g.s.size() && g.s[hi + 1] <= g.s[hi]) ++hi;
+  // the maximum of the excess between grid points, the parabola through m - 1, m, m + 1 (on the
+  // excess, so that the decay's slope under the peak does not move it; the grid's step is 1.7%
+  // of the period at 4x10^4 grains' ring, 7% at 1.6x10^5 grains')
+  const double a = excess(m - 1), c = excess(m + 1), curvature = a - 2.0 * h + c;
+  const double shift = curvature < 0.0 ? std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5) : 0.0;
   SpectralPeak p;
   p.found = true;
-  p.period = 2.0 * std::numbers::pi / refined_omega(g, m);
-  p.weight = lorentzian_weight(g, lo, hi, m);
+  p.period = 2.0 * std::numbers::pi / (g.omega[m] + shift * (g.omega[m + 1] - g.omega[m]));
+  p.weight = h > 0.0 ? h * 0.5 * width : 0.0;
   p.band_low_period = 2.0 * std::numbers::pi / g.omega[hi];
   p.band_high_period = 2.0 * std::numbers::pi / g.omega[lo];
   return p;
@@ -110,8 +104,21 @@ std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, 
   std::vector<SpectralPeak> peaks;
   if (c.size() < 4 || !(dt > 0.0) || !(min_period > 0.0) || !(max_period > min_period)) return peaks;
   const Grid g = spectrum_between(c, dt, 2.0 * std::numbers::pi / max_period, 2.0 * std::numbers::pi / min_period);
-  for (std::size_t i = 0; i < g.s.size(); ++i)
-    if (interior_maximum(g, i)) peaks.push_back(peak_at(g, i));
+  for (std::size_t m = 0; m < g.s.size(); ++m) {
+    if (!interior_maximum(g, m)) continue;
+    // the band: to the nearest minimum of S on either side, and no wider on one side than on
+    // the other. Above a ring S often falls to the end of the search without a minimum; a
+    // baseline drawn to there sat above the decay under the peak and read the weight of a ring
+    // lasting n dt / 8 as 0.61-0.86 of it, against 0.77-0.91 with the band made symmetric.
+    std::size_t lo = m, hi = m;
+    while (lo > 0 && g.s[lo - 1] <= g.s[lo]) --lo;
+    while (hi + 1 < g.s.size() && g.s[hi + 1] <= g.s[hi]) ++hi;
+    const std::size_t half = std::min(m - lo, hi - m);
+    SpectralPeak p = peak_in_band(g, m - half, m + half, m);
+    // clipped: the side that set the width ended at the search's end, S still falling there
+    p.band_clipped = (half == m - lo && lo == 0) || (half == hi - m && hi + 1 == g.s.size());
+    peaks.push_back(p);
+  }
   std::stable_sort(peaks.begin(), peaks.end(), [](const SpectralPeak& a, const SpectralPeak& b) { return a.weight > b.weight; });
   return peaks;
 }
@@ -122,21 +129,17 @@ SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, doub
 }
 
 SpectralPeak oscillation_near(const std::vector<double>& c, double dt, const SpectralPeak& near) {
-  SpectralPeak out;
-  if (!near.found || c.size() < 4) return out;
+  if (!near.found || c.size() < 4 || !(dt > 0.0)) return {};
   const double two_pi = 2.0 * std::numbers::pi;
   const Grid g = spectrum_between(c, dt, two_pi / near.band_high_period, two_pi / near.band_low_period);
-  const double target = two_pi / near.period;
+  // the highest local maximum of S inside the reference band (the nearest to the reference's
+  // period could be a wiggle of the noise beside it)
   std::size_t pick = g.s.size();
   for (std::size_t i = 0; i < g.s.size(); ++i)
-    if (interior_maximum(g, i) && (pick == g.s.size() || std::abs(g.omega[i] - target) < std::abs(g.omega[pick] - target)))
-      pick = i;
-  if (pick == g.s.size()) return out;
-  out.found = true;
-  out.period = two_pi / refined_omega(g, pick);
-  out.weight = lorentzian_weight(g, 0, g.s.size() - 1, pick);  // the reference band: replicates read the same thing
-  out.band_low_period = near.band_low_period;
-  out.band_high_period = near.band_high_period;
+    if (interior_maximum(g, i) && (pick == g.s.size() || g.s[i] > g.s[pick])) pick = i;
+  if (pick == g.s.size()) return {};
+  SpectralPeak out = peak_in_band(g, 0, g.s.size() - 1, pick);  // the reference band: replicates read the same thing
+  out.band_clipped = near.band_clipped;
   return out;
 }
 

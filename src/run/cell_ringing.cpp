@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "grainflow/run/observable_estimate.hpp"
-#include "grainflow/run/persistence.hpp"
+#include "grainflow/run/psi_ringing.hpp"
 
 namespace grainflow {
 
@@ -15,6 +15,7 @@ double affine_shear_wave_speed(double contacts_per_grain, double kn, double kt, 
 }
 
 namespace {
+// the number at a path of keys, NaN where any is missing or not a number
 double number_at(const nlohmann::json& j, std::initializer_list<const char*> path) {
   const nlohmann::json* at = &j;
   for (const char* key : path) {
@@ -23,40 +24,54 @@ double number_at(const nlohmann::json& j, std::initializer_list<const char*> pat
   }
   return at->is_number() ? at->get<double>() : NAN;
 }
+
+// a stored curve up to its first entry that is not a number (a NaN is written as null)
+std::vector<double> curve(const nlohmann::json& j) {
+  std::vector<double> out;
+  if (!j.is_array()) return out;
+  for (const auto& v : j) {
+    if (!v.is_number()) break;
+    out.push_back(v.get<double>());
+  }
+  return out;
+}
+
+// the peak an older record's psi curve holds, as psi_ringing would report it without errors
+nlohmann::json peak_from_curve(const nlohmann::json& psi) {
+  const double dt = number_at(psi, {"dt"});
+  const std::vector<SpectralPeak> peaks =
+      std::isfinite(dt) && psi.contains("psi") ? psi_oscillations(curve(psi["psi"]), dt) : std::vector<SpectralPeak>{};
+  if (peaks.empty()) return {{"found", false}};
+  double weight_all = 0.0;
+  for (const SpectralPeak& p : peaks) weight_all += p.weight;
+  return {{"found", true},
+          {"period", peaks.front().period},
+          {"weight", peaks.front().weight},
+          {"band_clipped", peaks.front().band_clipped},
+          {"weight_all_peaks", weight_all}};
+}
 }  // namespace
 
 nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
-  nlohmann::json peak;
-  std::string from = "psi.ringing";
-  if (result.contains("psi") && result["psi"].contains("ringing")) {
-    peak = result["psi"]["ringing"];
-  } else if (result.contains("psi") && result["psi"].contains("psi")) {
-    const std::vector<SpectralPeak> peaks =
-        psi_oscillations(result["psi"]["psi"].get<std::vector<double>>(), result["psi"]["dt"].get<double>());
-    double weight_all = 0.0;
-    for (const SpectralPeak& p : peaks) weight_all += p.weight;
-    peak = peaks.empty() ? nlohmann::json{{"found", false}}
-                         : nlohmann::json{{"found", true},
-                                          {"period", peaks.front().period},
-                                          {"weight", peaks.front().weight},
-                                          {"weight_all_peaks", weight_all}};
-    from = "psi curve";
-  } else {
-    return {{"found", false}, {"from", "no psi"}};
-  }
+  if (!result.contains("psi") || !result["psi"].is_object()) return {{"found", false}, {"from", "no psi"}};
+  const bool own = result["psi"].contains("ringing");
+  const std::string from = own ? "psi.ringing" : "psi curve";
+  const nlohmann::json peak = own ? result["psi"]["ringing"] : peak_from_curve(result["psi"]);
   if (!peak.value("found", false)) return {{"found", false}, {"from", from}};
-  const double z = number_at(result, {"observables", "Z", "value"});
-  const double c_t = affine_shear_wave_speed(z, number_at(result, {"derived", "kn"}), number_at(result, {"derived", "kt"}),
-                                             number_at(result, {"derived", "rho"}));
-  const double period = peak["period"].get<double>(), affine = lx / c_t;
+  const double c_t = affine_shear_wave_speed(number_at(result, {"observables", "Z", "value"}),
+                                             number_at(result, {"derived", "kn"}),
+                                             number_at(result, {"derived", "kt"}), number_at(result, {"derived", "rho"}));
+  const double period = number_at(peak, {"period"}), affine = lx / c_t;
+  auto field = [&](const char* key) { return peak.contains(key) ? peak[key] : nlohmann::json(nullptr); };
   return {{"found", true},
-          {"significant", peak.value("significant", nlohmann::json(nullptr))},
-          {"period", period},
-          {"period_stderr", peak.value("period_stderr", nlohmann::json(nullptr))},
-          {"weight", peak["weight"]},
-          {"weight_stderr", peak.value("weight_stderr", nlohmann::json(nullptr))},
-          {"weight_all_peaks", peak.value("weight_all_peaks", nlohmann::json(nullptr))},
-          {"weight_all_peaks_stderr", peak.value("weight_all_peaks_stderr", nlohmann::json(nullptr))},
+          {"significant", field("significant")},
+          {"period", or_null(period)},
+          {"period_stderr", field("period_stderr")},
+          {"weight", field("weight")},
+          {"weight_stderr", field("weight_stderr")},
+          {"weight_all_peaks", field("weight_all_peaks")},
+          {"weight_all_peaks_stderr", field("weight_all_peaks_stderr")},
+          {"band_clipped", field("band_clipped")},
           {"affine_shear_speed", or_null(c_t)},
           {"affine_shear_period", or_null(affine)},
           {"period_over_affine", or_null(period / affine)},
@@ -65,9 +80,13 @@ nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
 
 nlohmann::json record_cell_ringing(const nlohmann::json& result) {
   if (result.contains("cell_ringing")) return result["cell_ringing"];
-  const double lx = result.contains("velocity_field") && result["velocity_field"].contains("grid")
-                        ? result["velocity_field"]["grid"][0].get<double>() * result["velocity_field"]["cell"][0].get<double>()
-                        : NAN;
+  // the cell's length from the velocity field's grid and cell, where that heavy part is loaded
+  double lx = NAN;
+  if (result.contains("velocity_field") && result["velocity_field"].is_object()) {
+    const nlohmann::json& f = result["velocity_field"];
+    const std::vector<double> grid = curve(f.value("grid", nlohmann::json())), cell = curve(f.value("cell", nlohmann::json()));
+    if (!grid.empty() && !cell.empty()) lx = grid[0] * cell[0];
+  }
   return cell_ringing(result, lx);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <numbers>
 
@@ -81,8 +82,32 @@ TEST(SpectralPeak, TwoRingsAreTwoPeaksTheStrongerFirst) {
   EXPECT_NEAR(peaks[0].period, 21.0, 0.03 * 21.0);
   EXPECT_NEAR(peaks[1].period, 10.6, 0.03 * 10.6);
   EXPECT_NEAR(peaks[0].weight, 0.2, 0.3 * 0.2);
-  // a weak ring on the flank of a stronger one reads low (the straight baseline): 0.052 for 0.1
+  // a weak ring on the flank of a stronger one reads low (the straight baseline): 0.080 for 0.1
   EXPECT_GT(peaks[1].weight, 0.4 * 0.1);
   EXPECT_LT(peaks[1].weight, 1.2 * 0.1);
   for (std::size_t k = 2; k < peaks.size(); ++k) EXPECT_LT(peaks[k].weight, 0.01);  // nothing else rings
+}
+
+TEST(SpectralPeak, TheWeightIsALorentziansForRingsShorterThanTheWindow) {
+  // the window is n dt = 160; a ring of 0.4 lasting tau_r beside psi's decay
+  const double dt = 0.2, a = 0.4;
+  // {tau_r, lowest and highest reading of a}: the calibration in spectral_peak.cpp
+  for (auto [tau_r, low, high] : {std::tuple{20.0, 0.80, 0.92}, std::tuple{40.0, 0.98, 1.10}, std::tuple{80.0, 1.1, 1.3},
+                                  std::tuple{1e6, 1.5, 1.7}}) {
+    const SpectralPeak p = strongest_oscillation(decay_and_ringing(a, 5.0, 10.9, tau_r, dt, 801), dt, 4 * dt, 80.0);
+    ASSERT_TRUE(p.found) << tau_r;
+    EXPECT_GT(p.weight / a, low) << tau_r;
+    EXPECT_LT(p.weight / a, high) << tau_r;
+    EXPECT_NEAR(p.period, 10.9, 0.005 * 10.9) << tau_r;  // the period holds whatever the shape
+  }
+}
+
+TEST(SpectralPeak, ABandAtTheEndOfThePeriodsSearchedIsSaidToBeClipped) {
+  const double dt = 0.2;
+  const std::vector<double> c = decay_and_ringing(0.4, 5.0, 10.9, 40.0, dt, 801);
+  EXPECT_FALSE(strongest_oscillation(c, dt, 4 * dt, 80.0).band_clipped);
+  // searched only up to 12 t_i: the band's long-period edge is the search's
+  const SpectralPeak p = strongest_oscillation(c, dt, 4 * dt, 12.0);
+  ASSERT_TRUE(p.found);
+  EXPECT_TRUE(p.band_clipped);
 }

@@ -97,6 +97,12 @@ TEST(ShearRun, ARecordHoldsItsParametersOnceAndWhatFollowsFromThemApart) {
   EXPECT_DOUBLE_EQ(d["kn"].get<double>(), 1.0 / s.softness);         // K = P d / k_n, P = d = 1
   EXPECT_GT(d["dt"].get<double>(), 0.0);
   for (const char* k : {"observables", "series", "psi", "pdfs", "velocity_profile", "layers", "homogeneity",
-                        "beta_definitions", "steady_state", "run_length", "health", "preparation", "provenance"})
+                        "beta_definitions", "steady_state", "run_length", "health", "preparation", "provenance",
+                        "cell_ringing"})
     EXPECT_TRUE(r.contains(k)) << k;
+  // the ringing's block reads psi's own, written by the run (not computed from the curve)
+  EXPECT_TRUE(r["psi"].contains("ringing"));
+  if (r["cell_ringing"].value("found", false)) {
+    EXPECT_EQ(r["cell_ringing"]["from"], "psi.ringing");
+  }
 }

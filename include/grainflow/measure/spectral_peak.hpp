@@ -17,6 +17,8 @@ struct SpectralPeak {
   double period = 0.0;  // 2 pi / omega at the maximum [the unit of dt]
   double weight = 0.0;  // the peak's share of c_0 (height above the baseline x half width)
   double band_low_period = 0.0, band_high_period = 0.0;  // the band's edges as periods
+  // the band reaches the end of the periods searched: the peak may hold more than it reads
+  bool band_clipped = false;
 };
 
 // S at each omega
@@ -31,7 +33,7 @@ std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, 
 SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, double min_period, double max_period);
 
 // the same peak read again from another estimate of c (a jackknife replicate): the local maximum
-// of S inside `near`'s band nearest its period, its weight over the same band; found = false
+// of S inside `near`'s band, the highest, its weight over the same band; found = false
 // if S has none there
 SpectralPeak oscillation_near(const std::vector<double>& c, double dt, const SpectralPeak& near);
 

@@ -17,7 +17,7 @@ namespace grainflow {
 double affine_shear_wave_speed(double contacts_per_grain, double kn, double kt, double rho);
 
 // {"found", "significant", "period", "period_stderr", "weight", "weight_stderr",
-//  "weight_all_peaks", "weight_all_peaks_stderr", "affine_shear_speed",
+//  "weight_all_peaks", "weight_all_peaks_stderr", "band_clipped", "affine_shear_speed",
 //  "affine_shear_period", "period_over_affine", "from"} of a record with psi.ringing (or only
 // psi's curve: then computed from it, without errors, "from": "psi curve"), observables.Z and
 // derived kn, kt, rho; lx the cell's length. {"found": false} where psi has no peak.

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "grainflow/core/random.hpp"
-#include "grainflow/run/persistence.hpp"
+#include "grainflow/run/psi_ringing.hpp"
 
 using namespace grainflow;
 
@@ -87,4 +87,17 @@ TEST(PsiRinging, ItsErrorsMatchTheScatterBetweenSeeds) {
   EXPECT_LT(se_w / scatter(weights), 2.0) << se_w << " against " << scatter(weights);
   EXPECT_GT(se_p / scatter(periods), 0.5) << se_p << " against " << scatter(periods);
   EXPECT_LT(se_p / scatter(periods), 2.0) << se_p << " against " << scatter(periods);
+}
+
+TEST(PsiRinging, TheSteadyWindowsGroupsAloneGiveTheSameRing) {
+  // the groups from the 6th on, as a run whose steady window starts late reads them
+  const double dt = 0.2;
+  const Autocorrelation ac = ringing_grains(0.4, 5.0, 10.9, 40.0, dt, 5);
+  const nlohmann::json late = psi_ringing(ac, 6, dt), all = psi_ringing(ac, 0, dt);
+  ASSERT_TRUE(late["found"].get<bool>());
+  ASSERT_TRUE(late["weight_stderr"].is_number());
+  EXPECT_GT(late["weight_stderr"].get<double>(), all["weight_stderr"].get<double>());  // fewer groups
+  EXPECT_NEAR(late["period"].get<double>(), 10.9, 3.0 * late["period_stderr"].get<double>() + 0.02 * 10.9);
+  EXPECT_NEAR(late["weight"].get<double>(), 0.4, 3.0 * late["weight_stderr"].get<double>() + 0.04);
+  EXPECT_FALSE(late["band_clipped"].get<bool>());
 }
