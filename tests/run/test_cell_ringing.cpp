@@ -95,3 +95,29 @@ TEST(CellRinging, ARecordsPeakIsSetBesideTheAffinePeriod) {
   // no psi at all
   EXPECT_EQ(cell_ringing(nlohmann::json::object(), 100.0)["found"], false);
 }
+
+TEST(CellRinging, AnOlderRecordGetsItFromItsCurveAndItsVelocityFieldsCell) {
+  // a record from before the block: psi's curve, the field's grid and cell, no Z
+  nlohmann::json result;
+  std::vector<double> psi(801);
+  for (std::size_t k = 0; k < psi.size(); ++k) {
+    const double t = static_cast<double>(k) * 0.2;
+    psi[k] = 0.6 * std::exp(-t / 5.0) + 0.4 * std::exp(-t / 40.0) * std::cos(2.0 * kPi * t / 10.9);
+  }
+  result["psi"] = {{"psi", psi}, {"dt", 0.2}};
+  result["velocity_field"] = {{"grid", {99, 99}}, {"cell", {2.0, 2.0}}};
+  result["derived"] = {{"kn", 1000.0}, {"kt", 500.0}, {"rho", 1.0}};
+  nlohmann::json r = record_cell_ringing(result);
+  ASSERT_TRUE(r["found"].get<bool>());
+  EXPECT_EQ(r["from"], "psi curve");
+  EXPECT_TRUE(r["affine_shear_period"].is_null());  // no Z: no prediction, the peak still read
+  EXPECT_NEAR(r["period"].get<double>(), 10.9, 0.05);
+  result["observables"]["Z"]["value"] = 2.93;
+  r = record_cell_ringing(result);
+  EXPECT_NEAR(r["affine_shear_period"].get<double>(), 198.0 / affine_shear_wave_speed(2.93, 1000.0, 500.0, 1.0), 1e-9);
+  // a curve cut by a NaN (written as null) is read up to it; a psi without dt has no peak
+  result["psi"]["psi"][400] = nullptr;
+  EXPECT_TRUE(record_cell_ringing(result)["found"].get<bool>());
+  result["psi"].erase("dt");
+  EXPECT_FALSE(record_cell_ringing(result)["found"].get<bool>());
+}

@@ -18,8 +18,9 @@ double gaussian(Random& r) {
 
 // each grain's v = sqrt(1 - a) OU(tau) + sqrt(2 a) cos(omega t + phi_i(t)), phi_i diffusing at
 // rate 1/tau_r: psi = (1 - a) e^{-t/tau} + a e^{-t/tau_r} cos(omega t)
-Autocorrelation ringing_grains(double a, double tau, double period, double tau_r, double dt, std::uint64_t seed) {
-  const std::size_t grains = 200, samples = 8000;
+Autocorrelation ringing_grains(double a, double tau, double period, double tau_r, double dt, std::uint64_t seed,
+                               std::size_t grains = 200) {
+  const std::size_t samples = 8000;
   Random rng(seed);
   std::vector<double> ou(grains), phase(grains), v(grains);
   for (auto& x : ou) x = gaussian(rng);
@@ -52,7 +53,7 @@ TEST(PsiRinging, AKnownOscillationsPeriodAndShareAreFoundWithinTheirErrors) {
   EXPECT_NEAR(period, 10.9, std::max(3.0 * se_p, 0.02 * 10.9)) << period << " +- " << se_p;
   EXPECT_NEAR(weight, 0.4, 3.0 * se_w + 0.1 * 0.4) << weight << " +- " << se_w;
   EXPECT_GT(se_w, 0.0);
-  EXPECT_LT(se_w, 0.1);  // 200 grains and 29 groups pin it
+  EXPECT_LT(se_w, 0.02);  // 200 grains and 29 groups pin it (0.004 measured)
 }
 
 TEST(PsiRinging, NoOscillationGivesNoSignificantPeak) {
@@ -100,4 +101,23 @@ TEST(PsiRinging, TheSteadyWindowsGroupsAloneGiveTheSameRing) {
   EXPECT_NEAR(late["period"].get<double>(), 10.9, 3.0 * late["period_stderr"].get<double>() + 0.02 * 10.9);
   EXPECT_NEAR(late["weight"].get<double>(), 0.4, 3.0 * late["weight_stderr"].get<double>() + 0.04);
   EXPECT_FALSE(late["band_clipped"].get<bool>());
+}
+
+TEST(PsiRinging, AWeakRingIsSignificantAndANoisePeakIsNot) {
+  const double dt = 0.2;
+  // a ring of 0.05 in 200 grains: its weight stands well above its error
+  const nlohmann::json weak = psi_ringing(ringing_grains(0.05, 5.0, 10.9, 40.0, dt, 11), 0, dt);
+  ASSERT_TRUE(weak["found"].get<bool>());
+  EXPECT_TRUE(weak["significant"].get<bool>()) << weak.dump();
+  EXPECT_NEAR(weak["period"].get<double>(), 10.9, 0.05 * 10.9);
+  // no ring, 3 grains: psi's noise makes peaks of 0.01 and more, each within 3 of its errors
+  int noise_peaks = 0;
+  for (std::uint64_t seed = 20; seed < 26; ++seed) {
+    const nlohmann::json r = psi_ringing(ringing_grains(0.0, 5.0, 10.9, 40.0, dt, seed, 3), 0, dt);
+    if (!r.value("found", false)) continue;
+    ++noise_peaks;
+    ASSERT_TRUE(r["weight_stderr"].is_number()) << r.dump();
+    EXPECT_FALSE(r["significant"].get<bool>()) << r.dump();
+  }
+  EXPECT_GT(noise_peaks, 0);  // the rule was put to the test
 }
