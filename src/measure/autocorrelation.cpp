@@ -68,18 +68,15 @@ void Autocorrelation::add(const std::vector<double>& v, int threads) {
 }
 
 std::vector<double> Autocorrelation::psi(std::size_t first, std::size_t last) const {
-  last = std::min(last, groups_.size());
-  std::vector<double> c(max_lag_ + 1, 0.0), count(max_lag_ + 1, 0.0);
-  for (std::size_t g = first; g < last; ++g)
-    for (std::size_t l = 0; l <= max_lag_; ++l) {
-      c[l] += groups_[g].c[l];
-      count[l] += groups_[g].count[l];
-    }
+  return psi_of(lag_sums(first, last));
+}
+
+std::vector<double> Autocorrelation::psi_of(const LagSums& s) {
   std::vector<double> out;
-  if (count[0] == 0.0 || c[0] == 0.0) return out;
+  if (s.count.empty() || s.count[0] == 0.0 || s.c[0] == 0.0) return out;
   // normalise each lag by its own origins' mean, so lags reached by fewer origins are unbiased
-  const double c0 = c[0] / count[0];
-  for (std::size_t l = 0; l <= max_lag_ && count[l] > 0.0; ++l) out.push_back(c[l] / count[l] / c0);
+  const double c0 = s.c[0] / s.count[0];
+  for (std::size_t l = 0; l < s.c.size() && s.count[l] > 0.0; ++l) out.push_back(s.c[l] / s.count[l] / c0);
   return out;
 }
 

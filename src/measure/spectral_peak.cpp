@@ -62,7 +62,8 @@ struct Excess {
 // beside a decay as psi's (a e^{-t/5} + ring, a = 0.2-0.6, period 10.9, window n dt = 160) it reads
 // 0.41-0.71 of the ring's weight for tau_r = n dt / 16, 0.77-0.91 for n dt / 8, 0.99-1.06 for
 // n dt / 4, 1.18-1.22 for n dt / 2, and up to pi/2 for a ring that does not decay, which takes the
-// taper's shape (test SpectralPeak.TheWeightIsALorentziansForRingsShorterThanTheWindow). The
+// taper's shape (test SpectralPeak.TheWeightIsALorentziansForRingsShorterThanTheWindow holds
+// a = 0.4's 0.865, 1.039, 1.204 and 1.633 at n dt / 8, / 4, / 2 and undecayed). The
 // rings measured live 15-40 t_i against windows of 70-157 t_i (docs/model.md section 16).
 SpectralPeak peak_in_band(const Grid& g, std::size_t lo, std::size_t hi, std::size_t m) {
   const Excess excess{g, lo, hi};
@@ -126,6 +127,12 @@ std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, 
 SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, double min_period, double max_period) {
   const std::vector<SpectralPeak> peaks = oscillations(c, dt, min_period, max_period);
   return peaks.empty() ? SpectralPeak{} : peaks.front();
+}
+
+double summed_weight(const std::vector<SpectralPeak>& peaks) {
+  double sum = 0.0;
+  for (const SpectralPeak& p : peaks) sum += p.weight;
+  return sum;
 }
 
 SpectralPeak oscillation_near(const std::vector<double>& c, double dt, const SpectralPeak& near) {

@@ -15,16 +15,6 @@ double affine_shear_wave_speed(double contacts_per_grain, double kn, double kt, 
 }
 
 namespace {
-// the number at a path of keys, NaN where any is missing or not a number
-double number_at(const nlohmann::json& j, std::initializer_list<const char*> path) {
-  const nlohmann::json* at = &j;
-  for (const char* key : path) {
-    if (!at->is_object() || !at->contains(key)) return NAN;
-    at = &(*at)[key];
-  }
-  return at->is_number() ? at->get<double>() : NAN;
-}
-
 // a stored curve up to its first entry that is not a number (a NaN is written as null)
 std::vector<double> curve(const nlohmann::json& j) {
   std::vector<double> out;
@@ -42,13 +32,11 @@ nlohmann::json peak_from_curve(const nlohmann::json& psi) {
   const std::vector<SpectralPeak> peaks =
       std::isfinite(dt) && psi.contains("psi") ? psi_oscillations(curve(psi["psi"]), dt) : std::vector<SpectralPeak>{};
   if (peaks.empty()) return {{"found", false}};
-  double weight_all = 0.0;
-  for (const SpectralPeak& p : peaks) weight_all += p.weight;
   return {{"found", true},
           {"period", peaks.front().period},
           {"weight", peaks.front().weight},
           {"band_clipped", peaks.front().band_clipped},
-          {"weight_all_peaks", weight_all}};
+          {"weight_all_peaks", summed_weight(peaks)}};
 }
 }  // namespace
 

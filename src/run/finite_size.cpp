@@ -8,19 +8,14 @@
 
 namespace grainflow {
 
-namespace {
-// an estimate's "value" or "stderr", NaN where the record has none
-double field_of(const nlohmann::json& o, const char* key, const char* field = "value") {
-  if (!o.contains(key) || !o[key].is_object() || !o[key].contains(field) || !o[key][field].is_number()) return NAN;
-  return o[key][field].get<double>();
-}
-}  // namespace
 
 nlohmann::json finite_size_verdict(const nlohmann::json& observables, double lx, double ly) {
-  const double share = field_of(observables, "long_wave_share"), share_se = field_of(observables, "long_wave_share", "stderr");
-  const double slope = field_of(observables, "long_wave_slope"),
-               slope_se = field_of(observables, "long_wave_slope", "stderr");
-  const double ell = field_of(observables, "vortex_size"), zero = field_of(observables, "C_yy_first_zero");
+  const double share = number_at(observables, {"long_wave_share", "value"}),
+               share_se = number_at(observables, {"long_wave_share", "stderr"});
+  const double slope = number_at(observables, {"long_wave_slope", "value"}),
+               slope_se = number_at(observables, {"long_wave_slope", "stderr"});
+  const double ell = number_at(observables, {"vortex_size", "value"}),
+               zero = number_at(observables, {"C_yy_first_zero", "value"});
   const bool bound = observables.contains("vortex_size") && observables["vortex_size"].contains("bound");
   // the slope, where the record has one, can only make a cell smaller: a spectrum still rising
   // towards the cell's size is cut off by it, whatever share its first shell holds

@@ -31,6 +31,15 @@ double relative_error(const nlohmann::json& e) {
 
 nlohmann::json or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+double number_at(const nlohmann::json& j, std::initializer_list<const char*> path) {
+  const nlohmann::json* at = &j;
+  for (const char* key : path) {
+    if (!at->is_object() || !at->contains(key)) return NAN;
+    at = &(*at)[key];
+  }
+  return at->is_number() ? at->get<double>() : NAN;
+}
+
 nlohmann::json pdf_json(const Pdf& p) { return {{"edges", p.edges}, {"density", p.density}, {"counts", p.counts}}; }
 
 std::vector<double> series_or_untaken(const nlohmann::json& series, const char* key, std::size_t samples) {

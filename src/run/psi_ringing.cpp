@@ -14,21 +14,10 @@ std::vector<SpectralPeak> psi_oscillations(const std::vector<double>& psi, doubl
   return peaks;
 }
 
-namespace {
-// psi from lag sums: each lag over its own origins, over lag 0's
-std::vector<double> psi_of(const Autocorrelation::LagSums& s) {
-  std::vector<double> out;
-  if (s.count.empty() || s.count[0] <= 0.0 || s.c[0] == 0.0) return out;
-  const double c0 = s.c[0] / s.count[0];
-  for (std::size_t l = 0; l < s.c.size() && s.count[l] > 0.0; ++l) out.push_back(s.c[l] / s.count[l] / c0);
-  return out;
-}
-}  // namespace
-
 nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, double dt) {
   const std::size_t groups = psi.groups();
   const Autocorrelation::LagSums all = psi.lag_sums(first_group, groups);
-  std::vector<double> whole = psi_of(all);
+  std::vector<double> whole = Autocorrelation::psi_of(all);
   // the delete-one-group replicates, and the lags they all reach
   std::vector<std::vector<double>> replicates;
   std::size_t lags = whole.size();
@@ -36,18 +25,15 @@ nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, 
     Autocorrelation::LagSums rest = all;
     const Autocorrelation::LagSums one = psi.lag_sums(g, g + 1);
     for (std::size_t l = 0; l < rest.c.size(); ++l) rest.c[l] -= one.c[l], rest.count[l] -= one.count[l];
-    replicates.push_back(psi_of(rest));
+    replicates.push_back(Autocorrelation::psi_of(rest));
     lags = std::min(lags, replicates.back().size());
   }
   whole.resize(lags);
   const std::vector<SpectralPeak> peaks = psi_oscillations(whole, dt);
   if (peaks.empty()) return {{"found", false}};
-  double weight_all = 0.0;
+  const double weight_all = summed_weight(peaks);
   nlohmann::json listed = nlohmann::json::array();
-  for (const SpectralPeak& p : peaks) {
-    weight_all += p.weight;
-    listed.push_back({{"period", p.period}, {"weight", p.weight}});
-  }
+  for (const SpectralPeak& p : peaks) listed.push_back({{"period", p.period}, {"weight", p.weight}});
   // each of the whole's peaks read again in every replicate, inside its band
   std::vector<double> periods, weights, weights_all;
   bool every_replicate = true;

@@ -105,9 +105,7 @@ void TransverseDiffusion::report(const SteadyWindow& window, nlohmann::json& rec
                        "delete-one-group jackknife over groups of 4 origins (a strain unit), its pseudo-values' "
                        "mean error with their correlation (mean_error.hpp)"}};
   // D / (ell d gammadot), with ell's error and D's combined as if independent
-  const nlohmann::json ell = o.value("vortex_size", nlohmann::json::object());
-  const double l = ell.value("value", nlohmann::json()).is_number() ? ell["value"].get<double>() : NAN;
-  const double l_se = ell.value("stderr", nlohmann::json()).is_number() ? ell["stderr"].get<double>() : NAN;
+  const double l = number_at(o, {"vortex_size", "value"}), l_se = number_at(o, {"vortex_size", "stderr"});
   const double ratio = whole ? D / l : NAN;
   o["D_over_ell_d_gd"] = {{"value", or_null(ratio)},
                           {"stderr", or_null(std::abs(ratio) * std::hypot(se / D, l_se / l))},

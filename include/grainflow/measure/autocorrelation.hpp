@@ -43,6 +43,9 @@ class Autocorrelation {
     std::vector<double> c, count;
   };
   LagSums lag_sums(std::size_t first_group, std::size_t last_group) const;
+  // psi from such sums (psi() of the groups they hold): each lag over its own origins' mean, over
+  // lag 0's, for the lags reached; empty where lag 0 holds nothing
+  static std::vector<double> psi_of(const LagSums& s);
   std::size_t grains() const { return n_; }
 
   nlohmann::json state() const;

@@ -1,12 +1,13 @@
 #pragma once
-// The strongest oscillation in a normalised correlation function c(t), sampled at lags k dt
-// (k = 0 .. n-1): the peak of its cosine transform, the power spectrum of the signal behind it
+// The oscillations in a normalised correlation function c(t), sampled at lags k dt
+// (k = 0 .. n-1): the peaks of its cosine transform, the power spectrum of the signal behind it
 // (Wiener-Khinchin),
 //   S(omega) = dt [c_0 + 2 sum_{k>=1} w_k c_k cos(omega k dt)],  w_k = cos^2(pi k / (2 n)),
 // a half Hann taper, so that the cut at the last lag does not ring. Since w_0 = 1,
 // (1/pi) int_0^{pi/dt} S domega = c_0: S spreads c's variance over the frequencies, and the
-// peak's `weight` is its share of c_0, read as a Lorentzian's above a straight baseline between
-// the band's edges (the minima of S either side), i.e. what the smooth decay would not give.
+// peak's `weight` is its share of c_0, read as a Lorentzian's above a straight baseline across
+// its band (to the nearer minimum of S and as far on the other side), i.e. what the smooth
+// decay would not give.
 #include <cstddef>
 #include <vector>
 
@@ -28,9 +29,11 @@ std::vector<double> cosine_spectrum(const std::vector<double>& c, double dt, con
 // on a grid four times finer than the taper's resolution 2 pi / (n dt)
 std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, double min_period, double max_period);
 
-// the first of them: the local maximum of S of largest weight with its period in [min_period, max_period], on a grid
-// four times finer than the taper's resolution 2 pi / (n dt)
+// the first of them (found = false where there is none)
 SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, double min_period, double max_period);
+
+// the weights of several peaks added: the share of c_0 they hold together
+double summed_weight(const std::vector<SpectralPeak>& peaks);
 
 // the same peak read again from another estimate of c (a jackknife replicate): the local maximum
 // of S inside `near`'s band, the highest, its weight over the same band; found = false

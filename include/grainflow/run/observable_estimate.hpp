@@ -2,6 +2,7 @@
 // The record's form of an observable: {"value", "stderr", "n_eff", "tau_int_samples",
 // "reliable"}, the mean of a series' steady window and its error (measure/mean_error.hpp).
 #include <cstddef>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -23,6 +24,10 @@ nlohmann::json pdf_json(const Pdf& p);
 
 // a number, or null where it is not finite (the record never holds a made-up number)
 nlohmann::json or_null(double v);
+
+// the number at a path of keys in a record (or_null's way back), NaN where a key is missing or
+// the value is not a number: number_at(o, {"vortex_size", "stderr"})
+double number_at(const nlohmann::json& j, std::initializer_list<const char*> path);
 
 // the step's values of a series restored from a checkpoint, or NaN (not taken) for each of
 // `samples` if the checkpoint predates the series
