@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "grainflow/measure/autocorrelation.hpp"
 #include "grainflow/run/shear_run.hpp"
 
 namespace {
@@ -42,6 +43,27 @@ void BM_VerletBuild(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(list.pair_count());
 }
 BENCHMARK(BM_VerletBuild)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// One psi sample (issue 32's bar at (0.9, 1e-3)): the new sample's dot products with every open
+// origin, at the measurement plan's sizes (800 lags, an origin every 16 samples: 50 open), after
+// the origins have filled. Arguments: grains, threads.
+void BM_PsiSample(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  grainflow::Autocorrelation psi(n, 800, 16, 16);
+  std::vector<double> v(n);
+  std::size_t s = 0;
+  auto next = [&] {
+    for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<double>((i * 7919 + s * 104729) % 1000) * 1e-3 - 0.5;
+    ++s;
+  };
+  for (int k = 0; k < 800; ++k) next(), psi.add(v, threads);
+  next();
+  for (auto _ : state) psi.add(v, threads);
+  state.counters["origin_grain_products_per_s"] = benchmark::Counter(
+      50.0 * static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PsiSample)->Args({10000, 1})->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMicrosecond);
 
 // Peak: 16 independent chains of 8-wide FMAs, so that latency never stalls the FMA pipes.
 void BM_PeakFma(benchmark::State& state) {

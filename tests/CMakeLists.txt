@@ -3,6 +3,8 @@ file(GLOB_RECURSE GRAINFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 add_executable(grainflow_tests ${GRAINFLOW_TEST_SOURCES})
 target_link_libraries(grainflow_tests PRIVATE grainflow_engine GTest::gtest_main grainflow_warnings)
 target_compile_definitions(grainflow_tests PRIVATE GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# the plain loops that psi's blocked sums are compared with bit for bit, compiled as the engine's file is
+set_source_files_properties(measure/test_autocorrelation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(GRAINFLOW_SANITIZE)  # the tests' own code unoptimised, as the front end's (CMakeLists.txt says why)
   target_compile_options(grainflow_tests PRIVATE -O0)
 endif()

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
 
 namespace grainflow {
 
@@ -20,51 +23,79 @@ void Autocorrelation::add(const std::vector<double>& v, int threads) {
       groups_.push_back({std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)});
     active_.push_back({samples_, v});
   }
-  open_.clear();
-  for (const Origin& o : active_) open_.push_back(o.v.data());
-  const std::size_t m = open_.size();
-  const double* w = v.data();
-  const double* const* a = open_.data();
-  const bool squared = pairing_ == Pairing::SquaredDifference;
-  // Each open origin's dot product with this sample over a chunk of grains, four origins a pass:
-  // four chains of adds overlap, where one chain of dependent adds an origin waited on the add's
-  // latency (at (0.9, 1e-3) that was 111-119 us a step: docs/performance.md).
-  const std::vector<double>& dot =
-      chunked_sums(n_, kGrainChunk, m, threads, sums_, [&](std::size_t lo, std::size_t hi, double* out) {
-        std::size_t o = 0;
-        if (squared) {
-          for (; o < m; ++o) {
-            double s = 0.0;
-            for (std::size_t i = lo; i < hi; ++i) s += (w[i] - a[o][i]) * (w[i] - a[o][i]);
-            out[o] = s;
-          }
-          return;
-        }
-        for (; o + 4 <= m; o += 4) {
-          const double *a0 = a[o], *a1 = a[o + 1], *a2 = a[o + 2], *a3 = a[o + 3];
-          double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-          for (std::size_t i = lo; i < hi; ++i) {
-            s0 += a0[i] * w[i];
-            s1 += a1[i] * w[i];
-            s2 += a2[i] * w[i];
-            s3 += a3[i] * w[i];
-          }
-          out[o] = s0, out[o + 1] = s1, out[o + 2] = s2, out[o + 3] = s3;
-        }
-        for (; o < m; ++o) {
-          double s = 0.0;
-          for (std::size_t i = lo; i < hi; ++i) s += a[o][i] * w[i];
-          out[o] = s;
-        }
-      });
-  for (std::size_t o = 0; o < m; ++o) {
-    const Origin& org = active_[o];
-    Group& grp = groups_[org.sample / origin_every_ / group_size_];
-    grp.c[samples_ - org.sample] += dot[o];
-    grp.count[samples_ - org.sample] += 1.0;
-  }
-  while (!active_.empty() && samples_ - active_.front().sample >= max_lag_) active_.pop_front();
+  pending_.resize(n_ * kBlock);
+  for (std::size_t i = 0; i < n_; ++i) pending_[i * kBlock + pending_count_] = v[i];
+  ++pending_count_;
   ++samples_;
+  if (pending_count_ < kBlock) return;
+  add_pending(pending_products(sums_, threads), [&](std::size_t g) -> Group& { return groups_[g]; });
+  while (!active_.empty() && samples_ - 1 - active_.front().sample >= max_lag_) active_.pop_front();
+  pending_count_ = 0;
+}
+
+const std::vector<double>& Autocorrelation::pending_products(ChunkSums& scratch, int threads) const {
+  std::vector<const double*> open;
+  for (const Origin& o : active_) open.push_back(o.v.data());
+  const std::size_t m = open.size();
+  const double* w = pending_.data();
+  const double* const* a = open.data();
+  const bool squared = pairing_ == Pairing::SquaredDifference;
+  constexpr std::size_t B = kBlock;
+  // Over a chunk of grains, four origins a pass: each origin's value is paired with the block's
+  // B samples, contiguous for the grain (one vector FMA), so 4 x B chains of adds overlap; one
+  // chain an origin had waited on the add's latency (docs/performance.md). Each lane is the plain
+  // sum over the chunk's grains in order, whatever the block: the bits of one sample at a time.
+  return chunked_sums(n_, kGrainChunk, m * B, threads, scratch, [&](std::size_t lo, std::size_t hi, double* out) {
+    std::size_t o = 0;
+    for (; o + 4 <= m; o += 4) {
+      double s[4][B] = {};
+      const double *a0 = a[o], *a1 = a[o + 1], *a2 = a[o + 2], *a3 = a[o + 3];
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double* wi = w + i * B;
+        const double x0 = a0[i], x1 = a1[i], x2 = a2[i], x3 = a3[i];
+        if (squared) {
+          for (std::size_t b = 0; b < B; ++b) {
+            const double d0 = wi[b] - x0, d1 = wi[b] - x1, d2 = wi[b] - x2, d3 = wi[b] - x3;
+            s[0][b] += d0 * d0, s[1][b] += d1 * d1, s[2][b] += d2 * d2, s[3][b] += d3 * d3;
+          }
+        } else {
+          for (std::size_t b = 0; b < B; ++b)
+            s[0][b] += x0 * wi[b], s[1][b] += x1 * wi[b], s[2][b] += x2 * wi[b], s[3][b] += x3 * wi[b];
+        }
+      }
+      for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t b = 0; b < B; ++b) out[(o + k) * B + b] = s[k][b];
+    }
+    for (; o < m; ++o) {
+      double s[B] = {};
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double* wi = w + i * B;
+        const double x = a[o][i];
+        if (squared) {
+          for (std::size_t b = 0; b < B; ++b) s[b] += (wi[b] - x) * (wi[b] - x);
+        } else {
+          for (std::size_t b = 0; b < B; ++b) s[b] += x * wi[b];
+        }
+      }
+      for (std::size_t b = 0; b < B; ++b) out[o * B + b] = s[b];
+    }
+  });
+}
+
+template <class GroupAt>
+void Autocorrelation::add_pending(const std::vector<double>& products, GroupAt&& group_at) const {
+  const std::size_t s0 = first_pending_sample();
+  for (std::size_t b = 0; b < pending_count_; ++b) {
+    const std::size_t s = s0 + b;
+    for (std::size_t o = 0; o < active_.size(); ++o) {
+      const Origin& org = active_[o];
+      // the pairs one sample at a time would have made: origins open at s, up to max_lag
+      if (org.sample > s || s - org.sample > max_lag_) continue;
+      Group& grp = group_at(org.sample / origin_every_ / group_size_);
+      grp.c[s - org.sample] += products[o * kBlock + b];
+      grp.count[s - org.sample] += 1.0;
+    }
+  }
 }
 
 std::vector<double> Autocorrelation::psi(std::size_t first, std::size_t last) const {
@@ -82,12 +113,27 @@ std::vector<double> Autocorrelation::psi_of(const LagSums& s) {
 
 Autocorrelation::LagSums Autocorrelation::lag_sums(std::size_t first, std::size_t last) const {
   last = std::min(last, groups_.size());
+  // the groups the pending samples add to, completed in copies (only the open origins' groups)
+  std::map<std::size_t, Group> completed;
+  const bool pending_in_range = pending_count_ > 0 && std::any_of(active_.begin(), active_.end(), [&](const Origin& o) {
+    const std::size_t g = o.sample / origin_every_ / group_size_;
+    return g >= first && g < last;
+  });
+  if (pending_in_range) {
+    ChunkSums scratch;
+    add_pending(pending_products(scratch, 1), [&](std::size_t g) -> Group& {
+      return completed.try_emplace(g, groups_[g]).first->second;
+    });
+  }
   LagSums s{std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)};
-  for (std::size_t g = first; g < last; ++g)
+  for (std::size_t g = first; g < last; ++g) {
+    const auto it = completed.find(g);
+    const Group& grp = it != completed.end() ? it->second : groups_[g];
     for (std::size_t l = 0; l <= max_lag_; ++l) {
-      s.c[l] += groups_[g].c[l];
-      s.count[l] += groups_[g].count[l];
+      s.c[l] += grp.c[l];
+      s.count[l] += grp.count[l];
     }
+  }
   return s;
 }
 
@@ -100,9 +146,17 @@ std::vector<double> Autocorrelation::lag_means(std::size_t first, std::size_t la
 }
 
 nlohmann::json Autocorrelation::state() const {
-  nlohmann::json j = {{"samples", samples_}, {"active", nlohmann::json::array()}, {"groups", nlohmann::json::array()}};
+  nlohmann::json j = {{"samples", samples_},
+                      {"active", nlohmann::json::array()},
+                      {"groups", nlohmann::json::array()},
+                      {"pending", nlohmann::json::array()}};
   for (const Origin& o : active_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
   for (const Group& g : groups_) j["groups"].push_back({{"c", g.c}, {"count", g.count}});
+  for (std::size_t b = 0; b < pending_count_; ++b) {
+    std::vector<double> v(n_);
+    for (std::size_t i = 0; i < n_; ++i) v[i] = pending_[i * kBlock + b];
+    j["pending"].push_back(std::move(v));
+  }
   return j;
 }
 
@@ -114,6 +168,21 @@ void Autocorrelation::restore(const nlohmann::json& j) {
   groups_.clear();
   for (const auto& g : j.at("groups"))
     groups_.push_back({g.at("c").get<std::vector<double>>(), g.at("count").get<std::vector<double>>()});
+  // a state saved before samples were paired a block at a time has none pending
+  const nlohmann::json none = nlohmann::json::array();
+  const nlohmann::json& pending = j.contains("pending") ? j.at("pending") : none;
+  if (pending.size() >= kBlock)
+    throw std::invalid_argument("Autocorrelation state: " + std::to_string(pending.size()) +
+                                " pending samples, at most " + std::to_string(kBlock - 1));
+  pending_count_ = pending.size();
+  pending_.assign(n_ * kBlock, 0.0);
+  for (std::size_t b = 0; b < pending_count_; ++b) {
+    const std::vector<double> v = pending[b].get<std::vector<double>>();
+    if (v.size() != n_)
+      throw std::invalid_argument("Autocorrelation state: a pending sample of " + std::to_string(v.size()) +
+                                  " grains, for " + std::to_string(n_));
+    for (std::size_t i = 0; i < n_; ++i) pending_[i * kBlock + b] = v[i];
+  }
 }
 
 PersistenceTime persistence_time(const std::vector<double>& psi, double dt, double c) {

@@ -66,39 +66,85 @@ TEST(PersistenceTime, PureExponentialLosesOnlyTheCutTail) {
   EXPECT_NEAR(pt.psi_time, 1.0 - std::exp(-5.0 * pt.psi_time), 1e-4);
 }
 
-// The dot products run several origins a pass over a chunk of grains; each must be the plain
-// sum over each chunk's grains in order, the chunks added in order, bit for bit, whatever the
-// number of open origins (up to 7 here: one block of four and three left over) and of threads.
-TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATimeOnAnyNumberOfThreads) {
-  const std::size_t grains = 1001, max_lag = 12, every = 2;  // two chunks of grains: 512 and 489
-  Random rng(5);
-  std::vector<std::vector<double>> series(60, std::vector<double>(grains));
-  for (auto& s : series)
-    for (auto& x : s) x = gaussian(rng);
-  // the reference: each origin t0 (every `every` samples) at each lag up to max_lag, the plain
-  // sum over each chunk's grains in order, the chunks in order, added in the order add() meets
-  // them (time, then origin)
+// The reference for the bitwise tests: each origin t0 (every `every` samples) at each lag up to
+// max_lag over the first `samples` of the series, the plain sum over each chunk's grains in
+// order, the chunks in order, added in the order one sample at a time meets them (time, then
+// origin); psi from those sums. `squared` pairs as the mean square displacement does.
+std::vector<double> one_sample_at_a_time(const std::vector<std::vector<double>>& series, std::size_t samples,
+                                         std::size_t max_lag, std::size_t every, bool squared = false) {
+  const std::size_t grains = series[0].size();
   std::vector<double> c(max_lag + 1, 0.0), count(max_lag + 1, 0.0);
-  for (std::size_t t = 0; t < series.size(); ++t)
+  for (std::size_t t = 0; t < samples; ++t)
     for (std::size_t t0 = 0; t0 <= t; t0 += every) {
       const std::size_t lag = t - t0;
       if (lag > max_lag) continue;
       double s = 0.0;
       for (std::size_t lo = 0; lo < grains; lo += kGrainChunk) {
         double chunk = 0.0;
-        for (std::size_t i = lo; i < std::min(grains, lo + kGrainChunk); ++i) chunk += series[t0][i] * series[t][i];
+        const std::size_t hi = std::min(grains, lo + kGrainChunk);
+        // two loops, not one with a choice inside: the compiler fuses a multiply and its add
+        // (FMA) only where the product goes straight into the sum, as the engine's loops do
+        if (squared) {
+          for (std::size_t i = lo; i < hi; ++i) chunk += (series[t][i] - series[t0][i]) * (series[t][i] - series[t0][i]);
+        } else {
+          for (std::size_t i = lo; i < hi; ++i) chunk += series[t0][i] * series[t][i];
+        }
         s += chunk;
       }
       c[lag] += s;
       count[lag] += 1.0;
     }
-  const double c0 = c[0] / count[0];
+  return Autocorrelation::psi_of({c, count});
+}
+
+std::vector<std::vector<double>> gaussian_series(std::size_t samples, std::size_t grains, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<std::vector<double>> series(samples, std::vector<double>(grains));
+  for (auto& s : series)
+    for (auto& x : s) x = gaussian(rng);
+  return series;
+}
+
+// The dot products run several origins a pass and a block of samples at a time over a chunk of
+// grains; each must be the plain sum over each chunk's grains in order, the chunks added in
+// order, bit for bit, whatever the number of open origins (up to 7 here: one block of four and
+// three left over), of samples waiting for their block (60 is 7 blocks of 8 and 4) and of threads.
+TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATimeOnAnyNumberOfThreads) {
+  const std::size_t grains = 1001, max_lag = 12, every = 2;  // two chunks of grains: 512 and 489
+  const auto series = gaussian_series(60, grains, 5);
+  const std::vector<double> ref = one_sample_at_a_time(series, series.size(), max_lag, every);
   for (int threads : {1, 2, 3}) {
     Autocorrelation ac(grains, max_lag, every, 1000);  // one group: its sums are the ones above
     for (const auto& s : series) ac.add(s, threads);
     const std::vector<double> psi = ac.psi(0, ac.groups());
     ASSERT_EQ(psi.size(), max_lag + 1);
-    for (std::size_t l = 0; l <= max_lag; ++l)
-      EXPECT_EQ(psi[l], c[l] / count[l] / c0) << "lag " << l << ", " << threads << " threads";
+    for (std::size_t l = 0; l <= max_lag; ++l) EXPECT_EQ(psi[l], ref[l]) << "lag " << l << ", " << threads << " threads";
   }
+}
+
+// A read or a checkpoint between blocks sees every sample added: after each count of samples
+// (a block's first, middle and last) psi and the mean square displacement are those of one
+// sample at a time, and a state saved with samples pending resumes to the same bits.
+TEST(Autocorrelation, ReadsAndStatesBetweenBlocksHoldEverySampleAdded) {
+  const std::size_t grains = 700, max_lag = 10, every = 3;
+  const auto series = gaussian_series(30, grains, 11);
+  for (const bool squared : {false, true}) {
+    const auto pairing = squared ? Autocorrelation::Pairing::SquaredDifference : Autocorrelation::Pairing::Product;
+    Autocorrelation ac(grains, max_lag, every, 1000, pairing);
+    for (std::size_t t = 1; t <= series.size(); ++t) {
+      ac.add(series[t - 1], 2);
+      EXPECT_EQ(ac.psi(0, ac.groups()), one_sample_at_a_time(series, t, max_lag, every, squared))
+          << t << " samples, squared " << squared;
+    }
+    Autocorrelation whole(grains, max_lag, every, 1000, pairing), resumed(grains, max_lag, every, 1000, pairing);
+    for (std::size_t t = 0; t < 13; ++t) whole.add(series[t]);  // 13: a block and 5 pending
+    resumed.restore(whole.state());
+    for (std::size_t t = 13; t < series.size(); ++t) whole.add(series[t]), resumed.add(series[t]);
+    EXPECT_EQ(resumed.lag_sums(0, 1).c, whole.lag_sums(0, 1).c);
+    EXPECT_EQ(resumed.psi(0, 1), one_sample_at_a_time(series, series.size(), max_lag, every, squared));
+  }
+  Autocorrelation ac(grains, max_lag, every, 1000);
+  nlohmann::json bad = ac.state();
+  bad["pending"] = nlohmann::json::array({std::vector<double>(grains - 1, 0.0)});
+  EXPECT_THROW(ac.restore(bad), std::invalid_argument);
 }

@@ -5,6 +5,11 @@
 // <(Y(t0 + t) - Y(t0))^2> of a trajectory Y (Pairing::SquaredDifference). Work per sample: (active origins) x (grains).
 // Origins are kept in groups of `group_size`, so that the steady-state part can be selected afterwards and the scatter
 // between groups gives an error bar.
+//
+// Samples are paired with the open origins kBlock at a time, in one pass over the grains: each
+// origin's values are read once a block instead of once a sample, and the block's samples are
+// independent chains of adds (a vector FMA). The sums are bit for bit those of one sample at a
+// time, and every read (psi, lag_sums, state) includes the samples still waiting for their block.
 #include <cstddef>
 #include <deque>
 #include <nlohmann/json.hpp>
@@ -18,6 +23,8 @@ class Autocorrelation {
  public:
   // what a sample at lag L adds to its origin's sum at L: v(t0) v(t0 + L), or (v(t0 + L) - v(t0))^2
   enum class Pairing { Product, SquaredDifference };
+  // samples paired in one pass over the grains (BM_PsiSample in bench/bench_kernels.cpp)
+  static constexpr std::size_t kBlock = 8;
   Autocorrelation(std::size_t grains, std::size_t max_lag, std::size_t origin_every, std::size_t group_size,
                   Pairing pairing = Pairing::Product);
 
@@ -60,12 +67,22 @@ class Autocorrelation {
     std::vector<double> c;      // sum over origins and grains of v(t0) v(t0 + L)
     std::vector<double> count;  // origins that reached lag L
   };
+  // The pending samples' pairings with the open origins over all grains: products[o * kBlock + b]
+  // for origin o of active_ and pending sample b (lanes of pairs that do not exist included).
+  const std::vector<double>& pending_products(ChunkSums& scratch, int threads) const;
+  // Adds those products to the groups, group_at(g) giving group g, in the order one sample at a
+  // time would have: by sample, then by origin.
+  template <class GroupAt>
+  void add_pending(const std::vector<double>& products, GroupAt&& group_at) const;
+  std::size_t first_pending_sample() const { return samples_ - pending_count_; }
+
   std::size_t n_, max_lag_, origin_every_, group_size_;
   Pairing pairing_;
-  std::size_t samples_ = 0;
+  std::size_t samples_ = 0;  // every sample added, the pending ones included
   std::deque<Origin> active_;
   std::vector<Group> groups_;
-  std::vector<const double*> open_;  // scratch of add(): the open origins' samples
+  std::vector<double> pending_;  // up to kBlock samples not yet paired, by grain: pending_[i * kBlock + b]
+  std::size_t pending_count_ = 0;
   ChunkSums sums_;
 };
 
