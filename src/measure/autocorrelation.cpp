@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <stdexcept>
-#include <string>
 
 namespace grainflow {
 
@@ -111,20 +109,23 @@ std::vector<double> Autocorrelation::psi_of(const LagSums& s) {
   return out;
 }
 
-Autocorrelation::LagSums Autocorrelation::lag_sums(std::size_t first, std::size_t last) const {
-  last = std::min(last, groups_.size());
-  // the groups the pending samples add to, completed in copies (only the open origins' groups)
+std::map<std::size_t, Autocorrelation::Group> Autocorrelation::completed_groups(std::size_t first,
+                                                                                 std::size_t last) const {
   std::map<std::size_t, Group> completed;
   const bool pending_in_range = pending_count_ > 0 && std::any_of(active_.begin(), active_.end(), [&](const Origin& o) {
     const std::size_t g = o.sample / origin_every_ / group_size_;
     return g >= first && g < last;
   });
-  if (pending_in_range) {
-    ChunkSums scratch;
-    add_pending(pending_products(scratch, 1), [&](std::size_t g) -> Group& {
-      return completed.try_emplace(g, groups_[g]).first->second;
-    });
-  }
+  if (!pending_in_range) return completed;
+  ChunkSums scratch;
+  add_pending(pending_products(scratch, 1),
+              [&](std::size_t g) -> Group& { return completed.try_emplace(g, groups_[g]).first->second; });
+  return completed;
+}
+
+Autocorrelation::LagSums Autocorrelation::lag_sums(std::size_t first, std::size_t last) const {
+  last = std::min(last, groups_.size());
+  const std::map<std::size_t, Group> completed = completed_groups(first, last);
   LagSums s{std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)};
   for (std::size_t g = first; g < last; ++g) {
     const auto it = completed.find(g);
@@ -146,16 +147,16 @@ std::vector<double> Autocorrelation::lag_means(std::size_t first, std::size_t la
 }
 
 nlohmann::json Autocorrelation::state() const {
-  nlohmann::json j = {{"samples", samples_},
-                      {"active", nlohmann::json::array()},
-                      {"groups", nlohmann::json::array()},
-                      {"pending", nlohmann::json::array()}};
+  // the pending samples paired into the groups now, as their block would have: a pending sample
+  // is needed later only as an origin, and the origins hold their own copy, so the state stays
+  // the groups and the open origins, and resumes to the same bits
+  const std::map<std::size_t, Group> completed = completed_groups(0, groups_.size());
+  nlohmann::json j = {{"samples", samples_}, {"active", nlohmann::json::array()}, {"groups", nlohmann::json::array()}};
   for (const Origin& o : active_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
-  for (const Group& g : groups_) j["groups"].push_back({{"c", g.c}, {"count", g.count}});
-  for (std::size_t b = 0; b < pending_count_; ++b) {
-    std::vector<double> v(n_);
-    for (std::size_t i = 0; i < n_; ++i) v[i] = pending_[i * kBlock + b];
-    j["pending"].push_back(std::move(v));
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const auto it = completed.find(g);
+    const Group& grp = it != completed.end() ? it->second : groups_[g];
+    j["groups"].push_back({{"c", grp.c}, {"count", grp.count}});
   }
   return j;
 }
@@ -168,21 +169,7 @@ void Autocorrelation::restore(const nlohmann::json& j) {
   groups_.clear();
   for (const auto& g : j.at("groups"))
     groups_.push_back({g.at("c").get<std::vector<double>>(), g.at("count").get<std::vector<double>>()});
-  // a state saved before samples were paired a block at a time has none pending
-  const nlohmann::json none = nlohmann::json::array();
-  const nlohmann::json& pending = j.contains("pending") ? j.at("pending") : none;
-  if (pending.size() >= kBlock)
-    throw std::invalid_argument("Autocorrelation state: " + std::to_string(pending.size()) +
-                                " pending samples, at most " + std::to_string(kBlock - 1));
-  pending_count_ = pending.size();
-  pending_.assign(n_ * kBlock, 0.0);
-  for (std::size_t b = 0; b < pending_count_; ++b) {
-    const std::vector<double> v = pending[b].get<std::vector<double>>();
-    if (v.size() != n_)
-      throw std::invalid_argument("Autocorrelation state: a pending sample of " + std::to_string(v.size()) +
-                                  " grains, for " + std::to_string(n_));
-    for (std::size_t i = 0; i < n_; ++i) pending_[i * kBlock + b] = v[i];
-  }
+  pending_count_ = 0;  // state() paired them
 }
 
 PersistenceTime persistence_time(const std::vector<double>& psi, double dt, double c) {

@@ -124,7 +124,7 @@ TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATimeOnAnyNumberOfThreads)
 
 // A read or a checkpoint between blocks sees every sample added: after each count of samples
 // (a block's first, middle and last) psi and the mean square displacement are those of one
-// sample at a time, and a state saved with samples pending resumes to the same bits.
+// sample at a time, and a state saved with samples pending (paired into it) resumes to the same bits.
 TEST(Autocorrelation, ReadsAndStatesBetweenBlocksHoldEverySampleAdded) {
   const std::size_t grains = 700, max_lag = 10, every = 3;
   const auto series = gaussian_series(30, grains, 11);
@@ -143,8 +143,4 @@ TEST(Autocorrelation, ReadsAndStatesBetweenBlocksHoldEverySampleAdded) {
     EXPECT_EQ(resumed.lag_sums(0, 1).c, whole.lag_sums(0, 1).c);
     EXPECT_EQ(resumed.psi(0, 1), one_sample_at_a_time(series, series.size(), max_lag, every, squared));
   }
-  Autocorrelation ac(grains, max_lag, every, 1000);
-  nlohmann::json bad = ac.state();
-  bad["pending"] = nlohmann::json::array({std::vector<double>(grains - 1, 0.0)});
-  EXPECT_THROW(ac.restore(bad), std::invalid_argument);
 }

@@ -12,6 +12,7 @@
 // time, and every read (psi, lag_sums, state) includes the samples still waiting for their block.
 #include <cstddef>
 #include <deque>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -74,6 +75,8 @@ class Autocorrelation {
   // time would have: by sample, then by origin.
   template <class GroupAt>
   void add_pending(const std::vector<double>& products, GroupAt&& group_at) const;
+  // copies of the groups in [first, last) that the pending samples add to, with their pairs added
+  std::map<std::size_t, Group> completed_groups(std::size_t first, std::size_t last) const;
   std::size_t first_pending_sample() const { return samples_ - pending_count_; }
 
   std::size_t n_, max_lag_, origin_every_, group_size_;
