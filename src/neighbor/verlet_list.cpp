@@ -12,9 +12,14 @@
 namespace grainflow {
 
 double list_reach(const Particles& p, double skin) {
-  double r_max = 0.0;
-  for (double r : p.radius) r_max = std::max(r_max, r);
-  return 2.0 * r_max + skin;
+  // four running maxima: one chain waited on each compare (a max is exact in any order)
+  double m[4] = {0.0, 0.0, 0.0, 0.0};
+  const std::size_t n = p.radius.size();
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], p.radius[i + k]);
+  for (; i < n; ++i) m[0] = std::max(m[0], p.radius[i]);
+  return 2.0 * std::max(std::max(m[0], m[1]), std::max(m[2], m[3])) + skin;
 }
 
 void require_cell_fits_list(const LeesEdwardsBox& box, double reach) {
@@ -88,7 +93,9 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   }
   const double wx = box.lx() / nx, wy = box.ly() / ny;
   auto column_of = [&](double x) {
-    int c = static_cast<int>(std::floor(x / wx)) % nx;
+    int c = static_cast<int>(std::floor(x / wx));
+    if (c >= 0 && c < nx) return c;  // a wrapped grain; the integer division below had been half the binning's time
+    c %= nx;                         // x = Lx (rounding) or a grain not yet wrapped
     return c < 0 ? c + nx : c;
   };
   auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
@@ -103,68 +110,97 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   // plain pointers in locals: through the members the scan may reload them after every store
   const std::uint32_t *cell_of = cell_of_.data(), *cell_start = cells_.start.data(), *cell_members = cells_.order.data();
 
-  // the partners j > i in reach of particle i among the members of cells [lo, hi] (adjacent
-  // cells of one row), appended to out; a branch-free compaction (the tests are random: a
-  // branch on them mispredicted)
-  auto scan_cells = [&](std::size_t i, std::size_t lo, std::size_t hi, std::vector<std::uint32_t>& out) {
-    std::size_t at = out.size();
-    out.resize(at + (cell_start[hi + 1] - cell_start[lo]));
+  // The partners j > i in reach of grain i among the members of cells [lo, hi] (adjacent cells
+  // of one row), whose image near i is (x_j + ox, y_j + oy): the stencil knows which image of
+  // each cell it scans, so no minimum image is rounded per candidate. (In a cell at least twice
+  // the reach wide the image within reach is unique, so this is the minimum image's test but for
+  // the last bit of a pair exactly at the reach, which is not touching either way.) Written at
+  // out[at...] without a branch on the test (random: a branch mispredicted), out sized ahead.
+  const double* px = p.x.data();
+  const double* py = p.y.data();
+  const double* pr = p.radius.data();
+  auto scan_cells = [&](std::size_t i, double ox, double oy, std::size_t lo, std::size_t hi, std::uint32_t* out,
+                        std::size_t at) {
+    const double xi = px[i] - ox, yi = py[i] - oy, ri = pr[i] + skin;
     for (std::uint32_t m = cell_start[lo]; m < cell_start[hi + 1]; ++m) {
       const std::uint32_t j = cell_members[m];
+      const double dx = px[j] - xi, dy = py[j] - yi, reach_ij = ri + pr[j];
       out[at] = j;
-      at +=
-          static_cast<std::size_t>(static_cast<unsigned>(j > i) & static_cast<unsigned>(in_reach(p, box, i, j, skin)));
+      at += static_cast<std::size_t>(static_cast<unsigned>(j > i) &
+                                     static_cast<unsigned>(dx * dx + dy * dy < reach_ij * reach_ij));
     }
-    out.resize(at);
+    return at;
   };
-  // the partners j > i in reach of particle i, appended to out: i scans 3 rows of bins; a row
-  // across the y boundary is offset by the shift
-  auto scan_partners = [&](std::size_t i, std::vector<std::uint32_t>& out) {
+  // the partners j > i in reach of grain i, written from out[at]: i scans 3 rows of bins; a row
+  // across the y boundary is offset by the shift; returns the end
+  auto scan_partners = [&](std::size_t i, std::uint32_t* out, std::size_t at) {
     const int cy = static_cast<int>(cell_of[i]) / nx;
     for (int dyc = -1; dyc <= 1; ++dyc) {
       int row = cy + dyc;
-      double x_offset = 0.0;
-      if (row < 0) {  // partners in the top row are seen through image k = -1 at x - shift
+      double x_offset = 0.0, oy = 0.0;
+      if (row < 0) {  // partners in the top row are seen through image k = -1 at (x - shift, y - Ly)
         row += ny;
         x_offset = box.shift();
-      } else if (row >= ny) {  // partners in the bottom row, image k = +1 at x + shift
+        oy = -box.ly();
+      } else if (row >= ny) {  // partners in the bottom row, image k = +1 at (x + shift, y + Ly)
         row -= ny;
         x_offset = -box.shift();
+        oy = box.ly();
       }
-      const double xc = p.x[i] + x_offset;
+      const double xc = px[i] + x_offset;
       int c_lo = static_cast<int>(std::floor((xc - reach) / wx));
       int c_hi = static_cast<int>(std::floor((xc + reach) / wx));
       // columns c_lo..c_hi (at most 3 <= nx: bins are a reach wide) are one run of adjacent
       // cells, or two where they wrap in x; a run's members are contiguous in cell_members, so
       // each run is one loop (a loop a cell, of about two grains each, made the list build
-      // 1.5x as slow: docs/performance.md)
+      // 1.5x as slow: docs/performance.md). Column c + wraps nx is column c seen wraps Lx on.
       const int wraps = (c_lo >= 0 ? c_lo / nx : -((nx - 1 - c_lo) / nx));  // floor(c_lo / nx)
       c_lo -= wraps * nx;
       c_hi -= wraps * nx;
+      const double ox = wraps * box.lx() - x_offset;
       const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(nx);
       if (c_hi < nx) {
-        scan_cells(i, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(c_hi), out);
+        at = scan_cells(i, ox, oy, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(c_hi),
+                        out, at);
       } else {
-        scan_cells(i, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(nx - 1), out);
-        scan_cells(i, first, first + static_cast<std::size_t>(c_hi - nx), out);
+        at = scan_cells(i, ox, oy, first + static_cast<std::size_t>(c_lo), first + static_cast<std::size_t>(nx - 1),
+                        out, at);
+        at = scan_cells(i, ox + box.lx(), oy, first, first + static_cast<std::size_t>(c_hi - nx), out, at);
       }
     }
+    return at;
+  };
+  // the candidates grain i can meet: its 3 rows' runs of cells
+  auto candidates = [&](std::size_t i) {
+    const int cy = static_cast<int>(cell_of[i]) / nx;
+    std::size_t c = 0;
+    for (int dyc = -1; dyc <= 1; ++dyc) {
+      const int row = (cy + dyc + ny) % ny;
+      const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(nx);
+      c += cell_start[first + static_cast<std::size_t>(nx)] - cell_start[first];  // a bound: the whole row
+    }
+    return c;
   };
   // Each thread appends the partners of its block of owners to its own vector, each row sorted,
   // so the blocks laid end to end in thread order are the rows in owner order.
   count_.assign(n, 0);
   blocks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
-  for (auto& b : blocks_) b.clear();
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t>& out = blocks_[static_cast<std::size_t>(omp_get_thread_num())];
+    out.clear();
     const Block mine = this_thread_block(n);
+    std::size_t at = 0;
     for (std::size_t i = mine.lo; i < mine.hi; ++i) {
-      const std::size_t first = out.size();
-      scan_partners(i, out);
-      std::sort(out.begin() + static_cast<long>(first), out.end());
-      count_[i] = static_cast<std::uint32_t>(out.size() - first);
+      // room for every candidate, grown by doubling (a resize a grain zero-filled every time)
+      const std::size_t need = at + candidates(i);
+      if (out.size() < need) out.resize(std::max(need, 2 * out.size()));
+      const std::size_t first = at;
+      at = scan_partners(i, out.data(), at);
+      std::sort(out.begin() + static_cast<long>(first), out.begin() + static_cast<long>(at));
+      count_[i] = static_cast<std::uint32_t>(at - first);
     }
+    out.resize(at);
   }
   finish_rows(count_, blocks_, threads);
 }
