@@ -1,6 +1,7 @@
 // The state-point flags that `run` and `bench` share.
 #include "cli.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "grainflow/core/input_error.hpp"
@@ -19,7 +20,10 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
   cmd.add_option("--nc", s.steps_per_collision,
                  "time steps per collision of the two smallest grains (dt = t_c/nc), in [5, 1e5]")
       ->capture_default_str();
-  cmd.add_option("--skin", s.skin, "Verlet skin [d], in (0, 2]")->capture_default_str();
+  cmd.add_option("--skin", f.skin,
+                 "Verlet skin [d], in (0, 2]; by default chosen by I, K and n_c to balance list builds against "
+                 "listed pairs: 0.2 up to I ~ 0.1 at K = 1e-3, n_c = 20, and up to 0.5 (docs/performance.md "
+                 "\"The skin\"); the list is exact at any skin");
   cmd.add_option("--e", s.restitution, "normal restitution coefficient, in [0.14, 1]")->capture_default_str();
   cmd.add_option("--mu", s.friction, "Coulomb friction coefficient, in [0, 10]")->capture_default_str();
   cmd.add_option("--kt-ratio", s.kt_over_kn, "tangential/normal stiffness k_t/k_n, in [0, 1]")->capture_default_str();
@@ -91,7 +95,11 @@ void finish_spec(RunFlags& f) {
   };
   f.spec.single_damping = is_variant("--damping", f.damping, "per-pair", "single");
   f.spec.unclipped_dashpot = is_variant("--dashpot", f.dashpot, "clipped", "unclipped");
+  // the skin last: skin_for needs a valid contact law, whose errors validate() names by flag
+  const bool choose_skin = std::isnan(f.skin);
+  f.spec.skin = choose_skin ? ShearRunSpec{}.skin : f.skin;
   f.spec.validate();
+  if (choose_skin) f.spec.skin = skin_for(f.spec);
 }
 
 Progress progress_for(const RunFlags& f) {

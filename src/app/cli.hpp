@@ -5,6 +5,7 @@
 // reproduce_command.cpp): its flags, then one call into the engine.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct RunFlags {
   std::string preparation = to_string(ShearRunSpec{}.preparation);  // the spec's default, by name
   std::string damping = "per-pair";
   std::string dashpot = "clipped";
+  double skin = std::numeric_limits<double>::quiet_NaN();  // none given: skin_for the state point
   bool quiet = false;
 };
 void add_state_point_flags(CLI::App& cmd, RunFlags& f);

@@ -166,6 +166,22 @@ double smallest_pair_collision_time(const ShearRunSpec& s) {
   return make_contact_law(p.contact).contact_duration(0.5 * m);  // two equal disks: m_eff = m / 2
 }
 
+double skin_for(const ShearRunSpec& s) {
+  // the grains' fluctuation speed [d/t_i], dv_over_gd x I of the paper grid's records
+  // (results/paper.json: 0.0076, 0.033, 0.13 and 0.52 at I = 0.001, 0.01, 0.1 and 0.9)
+  const double v = 0.55 * std::pow(s.inertial_number, 0.62);
+  const double dt = smallest_pair_collision_time(s) / s.steps_per_collision;
+  // 13.0: the optimum measured at (0.9, 1e-3), n_c = 20 (0.4-0.5, docs/performance.md "The skin"),
+  // with (0.1, 1e-3) kept at 0.2 (0.22 before rounding)
+  const double best = 13.0 * std::sqrt(v * dt);
+  // to 0.05 d, never below the 0.2 d of every earlier record (below it the gain was within the
+  // machine's noise) nor above 0.5 d (where the extra pairs were measured to cost more)
+  ShearRunSpec chosen = s;
+  chosen.skin = std::clamp(0.05 * std::round(best / 0.05), 0.2, 0.5);
+  // a cell too small for the wider skin's reach keeps 0.2 (the smallest cells of the tests)
+  return smallest_grain_count(chosen) <= s.n ? chosen.skin : ShearRunSpec{}.skin;
+}
+
 nlohmann::json run_parameters(const ShearRunSpec& s) {
   nlohmann::json j = {{"I", s.inertial_number},
                       {"K", s.softness},

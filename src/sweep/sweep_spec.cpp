@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <tuple>
@@ -185,6 +186,7 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
   // run settings shared by every point
   ShearRunSpec base;
   base.strain = 15.0;
+  base.skin = std::numeric_limits<double>::quiet_NaN();  // unless "skin" is given: chosen per state point
   std::vector<std::uint64_t> seeds{1};
   read_run(j.value("run", nlohmann::json::object()), "run.", source, base, seeds);
 
@@ -229,8 +231,12 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
       job.spec.inertial_number = p.I;
       job.spec.softness = p.K;
       job.spec.seed = seed;
+      // none given: the state point's, once the rest is valid (skin_for needs a valid contact law)
+      const bool choose_skin = std::isnan(job.spec.skin);
+      if (choose_skin) job.spec.skin = ShearRunSpec{}.skin;
       try {
         job.spec.validate();
+        if (choose_skin) job.spec.skin = skin_for(job.spec);
       } catch (const InputError& e) {
         // the flag names of `run` become the sweep's keys
         throw InputError("point (I=" + std::to_string(p.I) + ", K=" + std::to_string(p.K) + ")", e.what());

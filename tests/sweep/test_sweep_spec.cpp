@@ -93,6 +93,27 @@ TEST(SweepSpec, APointsOwnRunSettingsReplaceTheSweepsForThatPointOnly) {
   EXPECT_NE(twice.find("duplicate state point"), std::string::npos) << twice;
 }
 
+// A sweep that names no skin gets each state point's (skin_for): the 0.2 of every earlier record
+// up to I = 0.1 at K = 1e-3 and n_c = 20, wider where the shear spends the skin in a few steps,
+// narrower again at a stiffer step (smaller K, larger n_c); a skin given is kept, and is the key.
+TEST(SweepSpec, ASkinNotGivenIsChosenByTheStatePoint) {
+  const SweepSpec s = parse_sweep(nlohmann::json::parse(R"({"name": "t", "grid": {"I": [0.001, 0.1, 0.3, 0.9], "K": [1e-3]},
+      "points": [{"I": 0.9, "K": 1e-4}, {"I": 0.5, "K": 1e-3, "run": {"skin": 0.2}}], "run": {"N": 1000, "nc": 20}})"),
+                                  "test.json");
+  ASSERT_EQ(s.jobs.size(), 6u);
+  EXPECT_DOUBLE_EQ(s.jobs[0].spec.skin, 0.2);   // I = 0.001: 0.05 by the balance, never below 0.2
+  EXPECT_DOUBLE_EQ(s.jobs[1].spec.skin, 0.2);   // I = 0.1: 0.22
+  EXPECT_DOUBLE_EQ(s.jobs[2].spec.skin, 0.3);   // I = 0.3: 0.31
+  EXPECT_DOUBLE_EQ(s.jobs[3].spec.skin, 0.45);  // I = 0.9: 0.43, near the 0.4-0.5 measured best
+  EXPECT_DOUBLE_EQ(s.jobs[4].spec.skin, 0.25);  // K = 1e-4: the step is sqrt(10) shorter
+  EXPECT_DOUBLE_EQ(s.jobs[5].spec.skin, 0.2);   // given
+  EXPECT_NE(s.jobs[3].key.find("\"skin\":0.45"), std::string::npos) << s.jobs[3].key;
+  ShearRunSpec at_nc50;
+  at_nc50.inertial_number = 0.9;
+  at_nc50.steps_per_collision = 50;
+  EXPECT_DOUBLE_EQ(skin_for(at_nc50), 0.25);  // 0.27: the step is 2.5x shorter
+}
+
 TEST(SweepSpec, MalformedJsonNamesLineAndColumn) {
   const std::string path = testing::TempDir() + "/bad_sweep.json";
   std::ofstream(path) << "{\n  \"name\": \"t\",\n  \"grid\": {\"I\": [0.1,, 0.2]}\n}\n";

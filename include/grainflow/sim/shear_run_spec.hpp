@@ -36,7 +36,7 @@ struct ShearRunSpec {
   std::size_t min_grains_per_thread = SimParams{}.min_grains_per_thread;
   std::size_t min_grains_per_measurement_thread = SimParams{}.min_grains_per_measurement_thread;
   double steps_per_collision = 50.0;  // n_c
-  double skin = 0.2;                  // [d]
+  double skin = 0.2;                  // [d]; the front ends choose it by the state point (skin_for) when not given
   double restitution = 0.5;
   double friction = 0.5;
   double kt_over_kn = 0.5;
@@ -109,6 +109,14 @@ std::size_t smallest_grain_count(const ShearRunSpec& s);
 // Duration of a binary collision of the two smallest grains the run can hold (d = 1 - w), the
 // time the step is a fraction of: dt = t_c / n_c [t_i].
 double smallest_pair_collision_time(const ShearRunSpec& s);
+
+// The Verlet skin a run gets when none is given (`run`, `bench`, a sweep without "skin"): the one
+// that balances the list's builds against its extra pairs. A build comes when the grains'
+// fluctuations have moved about a skin, so builds a step go as v dt / skin, and the pairs as
+// a + b skin; their sum is least at skin ~ sqrt(v dt) (docs/performance.md "The skin").
+// 0.2 d (every record before it) up to I ~ 0.1 at K = 1e-3 and n_c = 20, 0.45 d at I = 0.9;
+// 0.2 in a cell too small for the wider reach.
+double skin_for(const ShearRunSpec& s);
 
 // The height control's response time tau [t_i] during the shear: response_strain / gammadot,
 // capped at response_time_max t_i when that is set (docs/model.md section 6).
