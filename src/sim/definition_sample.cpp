@@ -36,10 +36,12 @@ DefinitionSample definition_sample(const Simulation& sim, std::size_t layers, Ch
           if (fx[k] == 0.0 && fy[k] == 0.0) continue;  // not touching
           const std::uint32_t i = list.owner[k], j = list.partner[k];
           const ImageDisplacement r = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i]);
-          const double dist = std::hypot(r.dx, r.dy);
+          // sqrt, not std::hypot: its guard against overflow, which no distance or force here is
+          // near, made the two calls most of this loop's time at (0.9, 1e-3) (docs/performance.md)
+          const double dist = std::sqrt(r.dx * r.dx + r.dy * r.dy);
           // F_i = -f_n n + f_t t with n from i to j (docs/model.md section 4), so f_n = -F_i . n
           const double fn = -(fx[k] * r.dx + fy[k] * r.dy) / dist;
-          const double mag = std::hypot(fx[k], fy[k]);
+          const double mag = std::sqrt(fx[k] * fx[k] + fy[k] * fy[k]);
           out[0] += 1.0;
           out[1] += fy[k], out[2] += fy[k] * fy[k];
           out[3] += mag, out[4] += mag * mag;
