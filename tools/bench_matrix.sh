@@ -25,7 +25,9 @@ bench() {  # N I K threads [extra flags...]: one JSON line
   # 10^5 to 10^6 steps, and the contact network of slow flow is close to the packing's
   local warm=0.2
   awk "BEGIN { exit !($i <= 0.01) }" && warm=0.01
-  local pack="$work/pack_fire_N${n}_K${k}$(echo "$*" | tr -d ' -').json"  # FIRE's, the default since issue 32
+  # FIRE's, the default since issue 32; one per I too, since the skin a packing was made with
+  # is in its key and the default skin depends on I (docs/performance.md "The skin")
+  local pack="$work/pack_fire_N${n}_K${k}_I${i}$(echo "$*" | tr -d ' -').json"
   local steps=$((20000000 / n))  # about 2e7 particle-steps per repeat
   [ "$steps" -gt 20000 ] && steps=20000
   if [ ! -s "$pack" ]; then

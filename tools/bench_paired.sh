@@ -12,7 +12,8 @@ work=${TMPDIR:-/tmp}/grainflow-bench-paired
 mkdir -p "$work"
 # FIRE's packing, the default since issue 32: a binary from before it makes and accepts only
 # compression's, and refuses this one by its key
-pack="$work/pack_fire_N${n}_K${k}_nc${nc}.json"
+# (one per I too: the default skin depends on I, and the packing's key holds it)
+pack="$work/pack_fire_N${n}_K${k}_nc${nc}_I${inum}.json"
 common=(--N "$n" --I "$inum" --K "$k" --nc "$nc" --seed 1 --quiet)
 [ -s "$pack" ] || "$a" bench "${common[@]}" --threads 2 --steps 10 --repeats 1 --warm-strain 0 --prepared-out "$pack" >/dev/null
 rate() {  # BIN: one bench's particle-steps per second and its phases [us/step], as JSON fields
