@@ -175,7 +175,8 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
     const int cy = static_cast<int>(cell_of[i]) / nx;
     std::size_t c = 0;
     for (int dyc = -1; dyc <= 1; ++dyc) {
-      const int row = (cy + dyc + ny) % ny;
+      int row = cy + dyc;
+      row += row < 0 ? ny : (row >= ny ? -ny : 0);  // (a modulo's division, three a grain, is what the binning dropped)
       const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(nx);
       c += cell_start[first + static_cast<std::size_t>(nx)] - cell_start[first];  // a bound: the whole row
     }
