@@ -56,9 +56,10 @@ add_custom_target(grainflow_version
 file(GLOB_RECURSE GRAINFLOW_LIB_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/state/*.cpp src/geometry/*.cpp
      src/neighbor/*.cpp src/contact/*.cpp src/integrate/*.cpp src/measure/*.cpp src/sim/*.cpp src/run/*.cpp src/sweep/*.cpp src/fit/*.cpp)
 add_library(grainflow_engine STATIC ${GRAINFLOW_LIB_SOURCES})
-# psi's and the MSD's sums are paired a block of samples at a time as vectors; GCC fuses a
-# multiply and add (FMA) there but not in a scalar loop, so the sums would depend on the block.
-# Without contraction they are the bits of one sample at a time (tests/measure/test_autocorrelation.cpp).
+# psi's and the MSD's sums are paired a block of samples at a time as vectors; GCC may fuse a
+# multiply and add (FMA) in vector lanes and not in a scalar loop (it did on this project's
+# machine, by its tuning for the CPU), so the sums would depend on the block and the CPU. Without
+# contraction they are the bits of one sample at a time (tests/measure/test_autocorrelation.cpp).
 set_source_files_properties(src/measure/autocorrelation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_dependencies(grainflow_engine grainflow_version)
 include(GNUInstallDirs)

@@ -3,18 +3,19 @@
 # drift of the shared machine falls on both alike) of `grainflow bench` from one prepared packing,
 # and the round's ratio is B's mean rate over A's. Prints every measurement, each round's ratio,
 # and the median ratio with its range; with the per-phase microseconds a step of the last runs.
-# Usage: tools/bench_paired.sh A_BIN B_BIN [ROUNDS=5] [THREADS=1] [N=10000] [I=0.1] [K=1e-3] [NC=20]
+# Usage: tools/bench_paired.sh A_BIN B_BIN [ROUNDS=5] [THREADS=1] [N=10000] [I=0.1] [K=1e-3] [NC=20] [SKIN=0.2]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 a=$1 b=$2
-rounds=${3:-5} threads=${4:-1} n=${5:-10000} inum=${6:-0.1} k=${7:-1e-3} nc=${8:-20}
+rounds=${3:-5} threads=${4:-1} n=${5:-10000} inum=${6:-0.1} k=${7:-1e-3} nc=${8:-20} skin=${9:-0.2}
 work=${TMPDIR:-/tmp}/grainflow-bench-paired
 mkdir -p "$work"
 # FIRE's packing, the default since issue 32: a binary from before it makes and accepts only
 # compression's, and refuses this one by its key
-# (one per I too: the default skin depends on I, and the packing's key holds it)
-pack="$work/pack_fire_N${n}_K${k}_nc${nc}_I${inum}.json"
-common=(--N "$n" --I "$inum" --K "$k" --nc "$nc" --seed 1 --quiet)
+# The skin is named: both builds run at one skin (a build from before skin_for and one after
+# would otherwise differ in skin at high I, and the packing's key holds it)
+pack="$work/pack_fire_N${n}_K${k}_nc${nc}_skin${skin}.json"
+common=(--N "$n" --I "$inum" --K "$k" --nc "$nc" --skin "$skin" --seed 1 --quiet)
 [ -s "$pack" ] || "$a" bench "${common[@]}" --threads 2 --steps 10 --repeats 1 --warm-strain 0 --prepared-out "$pack" >/dev/null
 rate() {  # BIN: one bench's particle-steps per second and its phases [us/step], as JSON fields
   "$1" bench "${common[@]}" --threads "$threads" --steps 2000 --repeats 1 --warm-strain 0.2 --prepared-in "$pack" --json |

@@ -74,7 +74,8 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "docs/performance.md \"Large cells\")")
       ->capture_default_str();
   cmd.add_option("--prepared-in", s.prepared_in,
-                 "reuse a packing saved by --prepared-out (same N, K, seed, contact law)");
+                 "reuse a packing saved by --prepared-out (same N, K, seed, contact law and skin: name --skin where the "
+                 "state point's default would differ)");
   cmd.add_option("--prepared-out", s.prepared_out, "save the packing at rest at P (JSON) for reuse");
   cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
 }

@@ -40,7 +40,7 @@ const std::vector<double>& Autocorrelation::pending_products(ChunkSums& scratch,
   const bool squared = pairing_ == Pairing::SquaredDifference;
   constexpr std::size_t B = kBlock;
   // Over a chunk of grains, four origins a pass: each origin's value is paired with the block's
-  // B samples, contiguous for the grain (one vector FMA), so 4 x B chains of adds overlap; one
+  // B samples, contiguous for the grain (a vector multiply and add), so 4 x B chains of adds overlap; one
   // chain an origin had waited on the add's latency (docs/performance.md). Each lane is the plain
   // sum over the chunk's grains in order, whatever the block: the bits of one sample at a time.
   return chunked_sums(n_, kGrainChunk, m * B, threads, scratch, [&](std::size_t lo, std::size_t hi, double* out) {
@@ -109,7 +109,7 @@ std::vector<double> Autocorrelation::psi_of(const LagSums& s) {
   return out;
 }
 
-std::map<std::size_t, Autocorrelation::Group> Autocorrelation::completed_groups(std::size_t first,
+std::map<std::size_t, Autocorrelation::Group> Autocorrelation::groups_with_pending(std::size_t first,
                                                                                  std::size_t last) const {
   std::map<std::size_t, Group> completed;
   const bool pending_in_range = pending_count_ > 0 && std::any_of(active_.begin(), active_.end(), [&](const Origin& o) {
@@ -125,7 +125,7 @@ std::map<std::size_t, Autocorrelation::Group> Autocorrelation::completed_groups(
 
 Autocorrelation::LagSums Autocorrelation::lag_sums(std::size_t first, std::size_t last) const {
   last = std::min(last, groups_.size());
-  const std::map<std::size_t, Group> completed = completed_groups(first, last);
+  const std::map<std::size_t, Group> completed = groups_with_pending(first, last);
   LagSums s{std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)};
   for (std::size_t g = first; g < last; ++g) {
     const auto it = completed.find(g);
@@ -150,9 +150,11 @@ nlohmann::json Autocorrelation::state() const {
   // the pending samples paired into the groups now, as their block would have: a pending sample
   // is needed later only as an origin, and the origins hold their own copy, so the state stays
   // the groups and the open origins, and resumes to the same bits
-  const std::map<std::size_t, Group> completed = completed_groups(0, groups_.size());
+  const std::map<std::size_t, Group> completed = groups_with_pending(0, groups_.size());
   nlohmann::json j = {{"samples", samples_}, {"active", nlohmann::json::array()}, {"groups", nlohmann::json::array()}};
-  for (const Origin& o : active_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
+  // (not the origins whose last lag passed inside the pending block: nothing pairs with them again)
+  for (const Origin& o : active_)
+    if (samples_ - o.sample <= max_lag_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const auto it = completed.find(g);
     const Group& grp = it != completed.end() ? it->second : groups_[g];

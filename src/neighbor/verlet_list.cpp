@@ -92,12 +92,12 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
     return;
   }
   const double wx = box.lx() / nx, wy = box.ly() / ny;
-  auto column_of = [&](double x) {
-    int c = static_cast<int>(std::floor(x / wx));
-    if (c >= 0 && c < nx) return c;  // a wrapped grain; the integer division below had been half the binning's time
-    c %= nx;                         // x = Lx (rounding) or a grain not yet wrapped
-    return c < 0 ? c + nx : c;
-  };
+  // Grains are in the cell, 0 <= x < Lx and 0 <= y < Ly (LeesEdwardsBox::wrap), and a bin holds
+  // the grains of its own span: the scan below reads a candidate's image from its bin's place in
+  // the stencil. A grain just below Lx whose x / wx rounds to nx belongs to the last column (a
+  // modulo would have put it in the first, an Lx away); clamped, as the rows always were. (The
+  // modulo's integer division had also been half the binning's time.)
+  auto column_of = [&](double x) { return std::clamp(static_cast<int>(std::floor(x / wx)), 0, nx - 1); };
   auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::floor(y / wy)), 0, ny - 1); };
 
   // bin the particles (a counting sort by cell: core/counting_sort.hpp), on one thread: on
@@ -176,7 +176,7 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
     std::size_t c = 0;
     for (int dyc = -1; dyc <= 1; ++dyc) {
       int row = cy + dyc;
-      row += row < 0 ? ny : (row >= ny ? -ny : 0);  // (a modulo's division, three a grain, is what the binning dropped)
+      row += row < 0 ? ny : (row >= ny ? -ny : 0);  // periodic in y, without a modulo's integer division
       const std::size_t first = static_cast<std::size_t>(row) * static_cast<std::size_t>(nx);
       c += cell_start[first + static_cast<std::size_t>(nx)] - cell_start[first];  // a bound: the whole row
     }
@@ -186,10 +186,10 @@ void VerletList::build(const Particles& p, const LeesEdwardsBox& box, double ski
   // so the blocks laid end to end in thread order are the rows in owner order.
   count_.assign(n, 0);
   blocks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
+  for (auto& b : blocks_) b.clear();  // here, not in the region: a smaller team leaves some unvisited
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t>& out = blocks_[static_cast<std::size_t>(omp_get_thread_num())];
-    out.clear();
     const Block mine = this_thread_block(n);
     std::size_t at = 0;
     for (std::size_t i = mine.lo; i < mine.hi; ++i) {

@@ -177,7 +177,8 @@ double skin_for(const ShearRunSpec& s) {
   // to 0.05 d, never below the 0.2 d of every earlier record (below it the gain was within the
   // machine's noise) nor above 0.5 d (where the extra pairs were measured to cost more)
   ShearRunSpec chosen = s;
-  chosen.skin = std::clamp(0.05 * std::round(best / 0.05), 0.2, 0.5);
+  // (n / 20, not 0.05 n: that gives 0.30000000000000004 for n = 6, and the skin is in the key)
+  chosen.skin = std::clamp(std::round(best / 0.05) / 20.0, 0.2, 0.5);
   // a cell too small for the wider skin's reach keeps 0.2 (the smallest cells of the tests)
   return smallest_grain_count(chosen) <= s.n ? chosen.skin : ShearRunSpec{}.skin;
 }

@@ -69,9 +69,10 @@ TEST(PersistenceTime, PureExponentialLosesOnlyTheCutTail) {
 // The reference for the bitwise tests: each origin t0 (every `every` samples) at each lag up to
 // max_lag over the first `samples` of the series, the plain sum over each chunk's grains in
 // order, the chunks in order, added in the order one sample at a time meets them (time, then
-// origin); psi from those sums. `squared` pairs as the mean square displacement does.
-std::vector<double> one_sample_at_a_time(const std::vector<std::vector<double>>& series, std::size_t samples,
-                                         std::size_t max_lag, std::size_t every, bool squared = false) {
+// origin); the sums at each lag, and their origins. `squared` pairs as the mean square
+// displacement does.
+Autocorrelation::LagSums sums_one_sample_at_a_time(const std::vector<std::vector<double>>& series, std::size_t samples,
+                                                   std::size_t max_lag, std::size_t every, bool squared = false) {
   const std::size_t grains = series[0].size();
   std::vector<double> c(max_lag + 1, 0.0), count(max_lag + 1, 0.0);
   for (std::size_t t = 0; t < samples; ++t)
@@ -82,8 +83,8 @@ std::vector<double> one_sample_at_a_time(const std::vector<std::vector<double>>&
       for (std::size_t lo = 0; lo < grains; lo += kGrainChunk) {
         double chunk = 0.0;
         const std::size_t hi = std::min(grains, lo + kGrainChunk);
-        // two loops, not one with a choice inside: the compiler fuses a multiply and its add
-        // (FMA) only where the product goes straight into the sum, as the engine's loops do
+        // each product added to the chunk's sum as it comes, as the engine's lanes do (this file,
+        // like the engine's, compiles without FMA contraction: CMakeLists.txt)
         if (squared) {
           for (std::size_t i = lo; i < hi; ++i) chunk += (series[t][i] - series[t0][i]) * (series[t][i] - series[t0][i]);
         } else {
@@ -94,7 +95,13 @@ std::vector<double> one_sample_at_a_time(const std::vector<std::vector<double>>&
       c[lag] += s;
       count[lag] += 1.0;
     }
-  return Autocorrelation::psi_of({c, count});
+  return {c, count};
+}
+
+// psi from those sums
+std::vector<double> one_sample_at_a_time(const std::vector<std::vector<double>>& series, std::size_t samples,
+                                         std::size_t max_lag, std::size_t every) {
+  return Autocorrelation::psi_of(sums_one_sample_at_a_time(series, samples, max_lag, every));
 }
 
 std::vector<std::vector<double>> gaussian_series(std::size_t samples, std::size_t grains, std::uint64_t seed) {
@@ -123,24 +130,42 @@ TEST(Autocorrelation, SumsAreBitwiseThoseOfOneOriginAtATimeOnAnyNumberOfThreads)
 }
 
 // A read or a checkpoint between blocks sees every sample added: after each count of samples
-// (a block's first, middle and last) psi and the mean square displacement are those of one
-// sample at a time, and a state saved with samples pending (paired into it) resumes to the same bits.
+// (a block's first, middle and last) the sums over all groups (origins in groups of 2, so that
+// the pending samples add to several) are those of one sample at a time, for psi's products and
+// the mean square displacement's squared differences; a state saved with samples pending (paired
+// into it) resumes to the same bits.
 TEST(Autocorrelation, ReadsAndStatesBetweenBlocksHoldEverySampleAdded) {
-  const std::size_t grains = 700, max_lag = 10, every = 3;
+  const std::size_t grains = 700, max_lag = 10, every = 3, group = 2;
   const auto series = gaussian_series(30, grains, 11);
+  for (const bool squared : {false, true}) {
+    const auto pairing = squared ? Autocorrelation::Pairing::SquaredDifference : Autocorrelation::Pairing::Product;
+    Autocorrelation ac(grains, max_lag, every, group, pairing);
+    for (std::size_t t = 1; t <= series.size(); ++t) {
+      ac.add(series[t - 1], 2);
+      const Autocorrelation::LagSums ref = sums_one_sample_at_a_time(series, t, max_lag, every, squared);
+      const Autocorrelation::LagSums got = ac.lag_sums(0, ac.groups());
+      EXPECT_EQ(got.count, ref.count) << t << " samples, squared " << squared;
+      for (std::size_t l = 0; l <= max_lag; ++l)  // the groups' sums added in group order: to rounding
+        EXPECT_NEAR(got.c[l], ref.c[l], 1e-12 * (std::abs(ref.c[l]) + std::abs(ref.c[0])) + 1e-12) << t << " samples, lag " << l;
+    }
+    ASSERT_GT(ac.groups(), 3u);
+    Autocorrelation whole(grains, max_lag, every, group, pairing), resumed(grains, max_lag, every, group, pairing);
+    for (std::size_t t = 0; t < 13; ++t) whole.add(series[t]);  // 13: a block and 5 pending
+    resumed.restore(whole.state());
+    for (std::size_t t = 13; t < series.size(); ++t) whole.add(series[t]), resumed.add(series[t]);
+    for (std::size_t g = 0; g < whole.groups(); ++g) {
+      EXPECT_EQ(resumed.lag_sums(g, g + 1).c, whole.lag_sums(g, g + 1).c) << "group " << g;
+      EXPECT_EQ(resumed.lag_sums(g, g + 1).count, whole.lag_sums(g, g + 1).count) << "group " << g;
+    }
+  }
+  // one group: the sums are the reference's bit for bit, psi's and the mean square displacement's
   for (const bool squared : {false, true}) {
     const auto pairing = squared ? Autocorrelation::Pairing::SquaredDifference : Autocorrelation::Pairing::Product;
     Autocorrelation ac(grains, max_lag, every, 1000, pairing);
     for (std::size_t t = 1; t <= series.size(); ++t) {
-      ac.add(series[t - 1], 2);
-      EXPECT_EQ(ac.psi(0, ac.groups()), one_sample_at_a_time(series, t, max_lag, every, squared))
+      ac.add(series[t - 1]);
+      EXPECT_EQ(ac.lag_sums(0, 1).c, sums_one_sample_at_a_time(series, t, max_lag, every, squared).c)
           << t << " samples, squared " << squared;
     }
-    Autocorrelation whole(grains, max_lag, every, 1000, pairing), resumed(grains, max_lag, every, 1000, pairing);
-    for (std::size_t t = 0; t < 13; ++t) whole.add(series[t]);  // 13: a block and 5 pending
-    resumed.restore(whole.state());
-    for (std::size_t t = 13; t < series.size(); ++t) whole.add(series[t]), resumed.add(series[t]);
-    EXPECT_EQ(resumed.lag_sums(0, 1).c, whole.lag_sums(0, 1).c);
-    EXPECT_EQ(resumed.psi(0, 1), one_sample_at_a_time(series, series.size(), max_lag, every, squared));
   }
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <set>
 #include <utility>
 
@@ -55,6 +57,47 @@ TEST(VerletList, EqualsBruteForceAtRandomStrainsAndShifts) {
     EXPECT_EQ(list_pairs(list), oracle_pairs(p, box, 0.2)) << "trial " << trial << " shift " << box.shift();
     EXPECT_EQ(list.pair_count(), list_pairs(list).size()) << "duplicate pairs";
   }
+}
+
+// Grains at the cell's edges: just below Lx where x / w_x rounds to the number of bins (cells
+// chosen so that it does), at x = 0, and just below Ly, each a partner of lower-numbered grains
+// across both boundaries, under a shift. The scan reads a candidate's image from its bin's
+// place, so an edge grain put in the wrong bin would be lost to them.
+TEST(VerletList, GrainsAtTheCellsEdgesKeepTheirPartners) {
+  Random rng(17);
+  int rounding_cells = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Particles p = random_disks(300, 1.0, 1.0, rng);
+    const double reach = list_reach(p, 0.2);
+    double lx = rng.uniform(8, 25);
+    const double ly = rng.uniform(8, 25);
+    for (int tries = 0; tries < 100000; ++tries, lx += 1e-7) {  // a width where x / w_x reaches nx
+      const double nx = std::floor(lx / reach);
+      if (std::floor(std::nextafter(lx, 0.0) / (lx / nx)) == nx) break;
+    }
+    const double nx = std::floor(lx / reach);
+    rounding_cells += std::floor(std::nextafter(lx, 0.0) / (lx / nx)) == nx;
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] *= lx, p.y[i] *= ly;
+    LeesEdwardsBox box(lx, ly, 0.1);
+    box.set_shift(rng.uniform(0, 3) * lx);
+    const double edge_x[] = {std::nextafter(lx, 0.0), 0.0, std::nextafter(lx, 0.0), rng.uniform(0, lx)};
+    const double edge_y[] = {rng.uniform(0, ly), rng.uniform(0, ly), std::nextafter(ly, 0.0), std::nextafter(ly, 0.0)};
+    for (std::size_t e = 0; e < 4; ++e) {
+      const std::size_t g = 290 + e;  // the edge grain; its partners below it in number
+      p.x[g] = edge_x[e], p.y[g] = edge_y[e];
+      p.x[10 + e] = std::fmod(edge_x[e] + 0.5, lx), p.y[10 + e] = edge_y[e];  // across x
+      double xs = std::fmod(edge_x[e] - box.shift() + 0.3, lx);               // across y, through the shift
+      p.x[20 + e] = xs < 0.0 ? xs + lx : xs;
+      p.y[20 + e] = std::fmod(edge_y[e] + 0.6, ly);
+    }
+    VerletList list;
+    list.build(p, box, 0.2, 2);
+    const auto want = oracle_pairs(p, box, 0.2);
+    EXPECT_EQ(list_pairs(list), want) << "trial " << trial;
+    for (std::uint32_t e = 0; e < 4; ++e)
+      EXPECT_TRUE(want.count({10 + e, 290 + e})) << "the test's own partner, trial " << trial;
+  }
+  EXPECT_GE(rounding_cells, 3);  // the case the test is for (5 of these 20 cells; the modulo failed them)
 }
 
 TEST(VerletList, BruteForceBuilderAgreesWithCellBuilder) {

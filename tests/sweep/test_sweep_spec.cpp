@@ -101,17 +101,23 @@ TEST(SweepSpec, ASkinNotGivenIsChosenByTheStatePoint) {
       "points": [{"I": 0.9, "K": 1e-4}, {"I": 0.5, "K": 1e-3, "run": {"skin": 0.2}}], "run": {"N": 1000, "nc": 20}})"),
                                   "test.json");
   ASSERT_EQ(s.jobs.size(), 6u);
-  EXPECT_DOUBLE_EQ(s.jobs[0].spec.skin, 0.2);   // I = 0.001: 0.05 by the balance, never below 0.2
-  EXPECT_DOUBLE_EQ(s.jobs[1].spec.skin, 0.2);   // I = 0.1: 0.22
-  EXPECT_DOUBLE_EQ(s.jobs[2].spec.skin, 0.3);   // I = 0.3: 0.31
-  EXPECT_DOUBLE_EQ(s.jobs[3].spec.skin, 0.45);  // I = 0.9: 0.43, near the 0.4-0.5 measured best
-  EXPECT_DOUBLE_EQ(s.jobs[4].spec.skin, 0.25);  // K = 1e-4: the step is sqrt(10) shorter
-  EXPECT_DOUBLE_EQ(s.jobs[5].spec.skin, 0.2);   // given
+  // exactly the decimals: the skin is in the record's key, which "--skin 0.3" must find
+  EXPECT_EQ(s.jobs[0].spec.skin, 0.2);   // I = 0.001: 0.05 by the balance, never below 0.2
+  EXPECT_EQ(s.jobs[1].spec.skin, 0.2);   // I = 0.1: 0.22
+  EXPECT_EQ(s.jobs[2].spec.skin, 0.3);   // I = 0.3: 0.31
+  EXPECT_EQ(s.jobs[3].spec.skin, 0.45);  // I = 0.9: 0.43, near the 0.4-0.5 measured best
+  EXPECT_EQ(s.jobs[4].spec.skin, 0.25);  // K = 1e-4: the step is sqrt(10) shorter
+  EXPECT_EQ(s.jobs[5].spec.skin, 0.2);   // given
+  EXPECT_NE(s.jobs[2].key.find("\"skin\":0.3,"), std::string::npos) << s.jobs[2].key;
   EXPECT_NE(s.jobs[3].key.find("\"skin\":0.45"), std::string::npos) << s.jobs[3].key;
   ShearRunSpec at_nc50;
   at_nc50.inertial_number = 0.9;
   at_nc50.steps_per_collision = 50;
-  EXPECT_DOUBLE_EQ(skin_for(at_nc50), 0.25);  // 0.27: the step is 2.5x shorter
+  EXPECT_EQ(skin_for(at_nc50), 0.25);  // 0.27: the step is 2.5x shorter
+  ShearRunSpec small = at_nc50;
+  small.steps_per_collision = 20;
+  small.n = 12;  // a cell too small for a reach of 2 x (1.2 + 0.45): 0.2
+  EXPECT_EQ(skin_for(small), 0.2);
 }
 
 TEST(SweepSpec, MalformedJsonNamesLineAndColumn) {

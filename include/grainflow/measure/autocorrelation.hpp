@@ -8,7 +8,7 @@
 //
 // Samples are paired with the open origins kBlock at a time, in one pass over the grains: each
 // origin's values are read once a block instead of once a sample, and the block's samples are
-// independent chains of adds (a vector FMA). The sums are bit for bit those of one sample at a
+// independent chains of adds (vector lanes). The sums are bit for bit those of one sample at a
 // time, and every read (psi, lag_sums, state) includes the samples still waiting for their block.
 #include <cstddef>
 #include <deque>
@@ -71,12 +71,12 @@ class Autocorrelation {
   // The pending samples' pairings with the open origins over all grains: products[o * kBlock + b]
   // for origin o of active_ and pending sample b (lanes of pairs that do not exist included).
   const std::vector<double>& pending_products(ChunkSums& scratch, int threads) const;
-  // Adds those products to the groups, group_at(g) giving group g, in the order one sample at a
-  // time would have: by sample, then by origin.
+  // Adds those products to the groups, group_at(g) giving group g (this object's own or copies),
+  // in the order one sample at a time would have: by sample, then by origin.
   template <class GroupAt>
   void add_pending(const std::vector<double>& products, GroupAt&& group_at) const;
   // copies of the groups in [first, last) that the pending samples add to, with their pairs added
-  std::map<std::size_t, Group> completed_groups(std::size_t first, std::size_t last) const;
+  std::map<std::size_t, Group> groups_with_pending(std::size_t first, std::size_t last) const;
   std::size_t first_pending_sample() const { return samples_ - pending_count_; }
 
   std::size_t n_, max_lag_, origin_every_, group_size_;
