@@ -1,7 +1,6 @@
 // The state-point flags that `run` and `bench` share.
 #include "cli.hpp"
 
-#include <cmath>
 #include <cstdio>
 
 #include "grainflow/core/input_error.hpp"
@@ -96,11 +95,8 @@ void finish_spec(RunFlags& f) {
   };
   f.spec.single_damping = is_variant("--damping", f.damping, "per-pair", "single");
   f.spec.unclipped_dashpot = is_variant("--dashpot", f.dashpot, "clipped", "unclipped");
-  // the skin last: skin_for needs a valid contact law, whose errors validate() names by flag
-  const bool choose_skin = std::isnan(f.skin);
-  f.spec.skin = choose_skin ? ShearRunSpec{}.skin : f.skin;
-  f.spec.validate();
-  if (choose_skin) f.spec.skin = skin_for(f.spec);
+  f.spec.skin = f.skin;
+  validate_choosing_skin(f.spec);
 }
 
 Progress progress_for(const RunFlags& f) {

@@ -12,7 +12,8 @@ Autocorrelation::Autocorrelation(std::size_t grains, std::size_t max_lag, std::s
       max_lag_(max_lag),
       origin_every_(std::max<std::size_t>(1, origin_every)),
       group_size_(std::max<std::size_t>(1, group_size)),
-      pairing_(pairing) {}
+      pairing_(pairing),
+      pending_(grains * kBlock, 0.0) {}
 
 void Autocorrelation::add(const std::vector<double>& v, int threads) {
   if (samples_ % origin_every_ == 0) {
@@ -21,7 +22,6 @@ void Autocorrelation::add(const std::vector<double>& v, int threads) {
       groups_.push_back({std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)});
     active_.push_back({samples_, v});
   }
-  pending_.resize(n_ * kBlock);
   for (std::size_t i = 0; i < n_; ++i) pending_[i * kBlock + pending_count_] = v[i];
   ++pending_count_;
   ++samples_;
@@ -123,13 +123,18 @@ std::map<std::size_t, Autocorrelation::Group> Autocorrelation::groups_with_pendi
   return completed;
 }
 
+const Autocorrelation::Group& Autocorrelation::own_or_completed(const std::map<std::size_t, Group>& completed,
+                                                                std::size_t g) const {
+  const auto it = completed.find(g);
+  return it != completed.end() ? it->second : groups_[g];
+}
+
 Autocorrelation::LagSums Autocorrelation::lag_sums(std::size_t first, std::size_t last) const {
   last = std::min(last, groups_.size());
   const std::map<std::size_t, Group> completed = groups_with_pending(first, last);
   LagSums s{std::vector<double>(max_lag_ + 1, 0.0), std::vector<double>(max_lag_ + 1, 0.0)};
   for (std::size_t g = first; g < last; ++g) {
-    const auto it = completed.find(g);
-    const Group& grp = it != completed.end() ? it->second : groups_[g];
+    const Group& grp = own_or_completed(completed, g);
     for (std::size_t l = 0; l <= max_lag_; ++l) {
       s.c[l] += grp.c[l];
       s.count[l] += grp.count[l];
@@ -156,8 +161,7 @@ nlohmann::json Autocorrelation::state() const {
   for (const Origin& o : active_)
     if (samples_ - o.sample <= max_lag_) j["active"].push_back({{"sample", o.sample}, {"v", o.v}});
   for (std::size_t g = 0; g < groups_.size(); ++g) {
-    const auto it = completed.find(g);
-    const Group& grp = it != completed.end() ? it->second : groups_[g];
+    const Group& grp = own_or_completed(completed, g);
     j["groups"].push_back({{"c", grp.c}, {"count", grp.count}});
   }
   return j;

@@ -183,6 +183,13 @@ double skin_for(const ShearRunSpec& s) {
   return smallest_grain_count(chosen) <= s.n ? chosen.skin : ShearRunSpec{}.skin;
 }
 
+void validate_choosing_skin(ShearRunSpec& s) {
+  const bool choose = std::isnan(s.skin);
+  if (choose) s.skin = ShearRunSpec{}.skin;
+  s.validate();
+  if (choose) s.skin = skin_for(s);
+}
+
 nlohmann::json run_parameters(const ShearRunSpec& s) {
   nlohmann::json j = {{"I", s.inertial_number},
                       {"K", s.softness},

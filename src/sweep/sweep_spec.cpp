@@ -231,12 +231,8 @@ SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {
       job.spec.inertial_number = p.I;
       job.spec.softness = p.K;
       job.spec.seed = seed;
-      // none given: the state point's, once the rest is valid (skin_for needs a valid contact law)
-      const bool choose_skin = std::isnan(job.spec.skin);
-      if (choose_skin) job.spec.skin = ShearRunSpec{}.skin;
       try {
-        job.spec.validate();
-        if (choose_skin) job.spec.skin = skin_for(job.spec);
+        validate_choosing_skin(job.spec);  // no "skin": the state point's
       } catch (const InputError& e) {
         // the flag names of `run` become the sweep's keys
         throw InputError("point (I=" + std::to_string(p.I) + ", K=" + std::to_string(p.K) + ")", e.what());

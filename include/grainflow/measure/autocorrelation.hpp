@@ -77,6 +77,8 @@ class Autocorrelation {
   void add_pending(const std::vector<double>& products, GroupAt&& group_at) const;
   // copies of the groups in [first, last) that the pending samples add to, with their pairs added
   std::map<std::size_t, Group> groups_with_pending(std::size_t first, std::size_t last) const;
+  // group g: its copy in `completed` if it has one, else this object's own
+  const Group& own_or_completed(const std::map<std::size_t, Group>& completed, std::size_t g) const;
   std::size_t first_pending_sample() const { return samples_ - pending_count_; }
 
   std::size_t n_, max_lag_, origin_every_, group_size_;
@@ -84,7 +86,7 @@ class Autocorrelation {
   std::size_t samples_ = 0;  // every sample added, the pending ones included
   std::deque<Origin> active_;
   std::vector<Group> groups_;
-  std::vector<double> pending_;  // up to kBlock samples not yet paired, by grain: pending_[i * kBlock + b]
+  std::vector<double> pending_;  // room for kBlock samples not yet paired, by grain: pending_[i * kBlock + b]
   std::size_t pending_count_ = 0;
   ChunkSums sums_;
 };

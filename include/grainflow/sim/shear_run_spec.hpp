@@ -117,6 +117,10 @@ double smallest_pair_collision_time(const ShearRunSpec& s);
 // 0.2 d (every record before it) up to I ~ 0.1 at K = 1e-3 and n_c = 20, 0.45 d at I = 0.9;
 // 0.2 in a cell too small for the wider reach.
 double skin_for(const ShearRunSpec& s);
+// s.validate(), with a skin not given (NaN: `run`'s and a sweep's "none named") then chosen by
+// skin_for; validated first with the earlier default, since skin_for needs a valid contact law
+// whose errors validate() names by flag.
+void validate_choosing_skin(ShearRunSpec& s);
 
 // The height control's response time tau [t_i] during the shear: response_strain / gammadot,
 // capped at response_time_max t_i when that is set (docs/model.md section 6).
