@@ -77,8 +77,8 @@ if(GRAINFLOW_PCH)
 endif()
 
 # GCC 12 reports maybe-uninitialized inside its own AVX-512 intrinsics when Eigen's solvers are
-# inlined (a known false positive); it is silenced for the one file that uses Eigen.
-set_source_files_properties(src/fit/least_squares.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# inlined (a known false positive); it is silenced for the two files that use Eigen's solvers.
+set_source_files_properties(src/fit/least_squares.cpp src/measure/ring_fit.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 file(GLOB GRAINFLOW_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(grainflow ${GRAINFLOW_APP_SOURCES})

@@ -123,9 +123,11 @@ int db_export_csv(const DbFlags& f) {
                                         "dv_local_over_gd"};
   std::string csv = "I,K,N,seed,strain,status";
   for (const auto& o : obs) csv += "," + o + "," + o + "_stderr";
-  const std::vector<std::string> ringing = {"period", "period_stderr", "weight", "weight_stderr", "weight_all_peaks", "weight_all_peaks_stderr", "affine_shear_period"};
+  const std::vector<std::string> ringing = {"period",           "period_stderr",           "weight",   "weight_stderr",
+                                            "weight_all_peaks", "weight_all_peaks_stderr", "lifetime", "lifetime_stderr",
+                                            "quality",          "affine_shear_period"};
   for (const auto& c : ringing) csv += ",ringing_" + c;
-  csv += ",ringing_significant,ringing_band_clipped";
+  csv += ",ringing_significant,ringing_window_short";
   csv += "\n";
   for (const auto& r : db["records"]) {
     const auto& p = r["parameters"];
@@ -146,7 +148,7 @@ int db_export_csv(const DbFlags& f) {
       const bool have = ring.value("found", false) && ring.contains(c) && ring[c].is_number();
       csv += have ? "," + std::to_string(ring[c].get<double>()) : ",";
     }
-    for (const char* flag : {"significant", "band_clipped"}) {  // 1 or 0; empty where not known
+    for (const char* flag : {"significant", "window_short"}) {  // 1 or 0; empty where not known
       const bool have = ring.value("found", false) && ring.contains(flag) && ring[flag].is_boolean();
       csv += have ? (ring[flag].get<bool>() ? ",1" : ",0") : ",";
     }

@@ -90,6 +90,7 @@ SpectralPeak peak_in_band(const Grid& g, std::size_t lo, std::size_t hi, std::si
   p.found = true;
   p.period = 2.0 * std::numbers::pi / (g.omega[m] + shift * (g.omega[m + 1] - g.omega[m]));
   p.weight = h > 0.0 ? h * 0.5 * width : 0.0;
+  p.half_width = 0.5 * width;
   p.band_low_period = 2.0 * std::numbers::pi / g.omega[hi];
   p.band_high_period = 2.0 * std::numbers::pi / g.omega[lo];
   return p;

@@ -26,26 +26,32 @@ std::vector<double> curve(const nlohmann::json& j) {
   return out;
 }
 
-// the peak an older record's psi curve holds, as psi_ringing would report it without errors
-nlohmann::json peak_from_curve(const nlohmann::json& psi) {
+// the ring an older record's psi curve holds, as psi_ringing would report it without errors
+nlohmann::json ring_from_curve(const nlohmann::json& psi) {
   const double dt = number_at(psi, {"dt"});
-  const std::vector<SpectralPeak> peaks =
-      std::isfinite(dt) && psi.contains("psi") ? psi_oscillations(curve(psi["psi"]), dt) : std::vector<SpectralPeak>{};
-  if (peaks.empty()) return {{"found", false}};
-  return {{"found", true},
-          {"period", peaks.front().period},
-          {"weight", peaks.front().weight},
-          {"band_clipped", peaks.front().band_clipped},
-          {"weight_all_peaks", summed_weight(peaks)}};
+  const RingFit fit = std::isfinite(dt) && psi.contains("psi") ? psi_rings(curve(psi["psi"]), dt) : RingFit{};
+  if (fit.rings.empty()) return {{"found", false}};
+  const Ring& r = fit.rings.front();
+  const double fit_to = static_cast<double>(fit.lags - 1) * dt;
+  double all = 0.0;
+  for (const Ring& q : fit.rings) all += q.weight;
+  return {{"found", true},          {"period", r.period},          {"weight", r.weight},
+          {"lifetime", r.lifetime}, {"quality", r.quality()},      {"window_short", fit_to < 3.0 * r.lifetime},
+          {"weight_all_peaks", all}};
+}
+
+// the record's own reading, where it is the fit's (older records read the spectrum's area)
+bool own_fit(const nlohmann::json& block) {
+  return block.is_object() && block.contains("method") && block["method"] == kRingingMethod;
 }
 }  // namespace
 
 nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
   if (!result.contains("psi") || !result["psi"].is_object()) return {{"found", false}, {"from", "no psi"}};
-  const bool own = result["psi"].contains("ringing");
+  const bool own = result["psi"].contains("ringing") && own_fit(result["psi"]["ringing"]);
   const std::string from = own ? "psi.ringing" : "psi curve";
-  const nlohmann::json peak = own ? result["psi"]["ringing"] : peak_from_curve(result["psi"]);
-  if (!peak.value("found", false)) return {{"found", false}, {"from", from}};
+  const nlohmann::json peak = own ? result["psi"]["ringing"] : ring_from_curve(result["psi"]);
+  if (!peak.value("found", false)) return {{"found", false}, {"from", from}, {"method", kRingingMethod}};
   const double c_t = affine_shear_wave_speed(number_at(result, {"observables", "Z", "value"}),
                                              number_at(result, {"derived", "kn"}),
                                              number_at(result, {"derived", "kt"}), number_at(result, {"derived", "rho"}));
@@ -59,15 +65,19 @@ nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
           {"weight_stderr", field("weight_stderr")},
           {"weight_all_peaks", field("weight_all_peaks")},
           {"weight_all_peaks_stderr", field("weight_all_peaks_stderr")},
-          {"band_clipped", field("band_clipped")},
+          {"lifetime", field("lifetime")},
+          {"lifetime_stderr", field("lifetime_stderr")},
+          {"quality", field("quality")},
+          {"window_short", field("window_short")},
           {"affine_shear_speed", or_null(c_t)},
           {"affine_shear_period", or_null(affine)},
           {"period_over_affine", or_null(period / affine)},
-          {"from", from}};
+          {"from", from},
+          {"method", kRingingMethod}};
 }
 
 nlohmann::json record_cell_ringing(const nlohmann::json& result) {
-  if (result.contains("cell_ringing")) return result["cell_ringing"];
+  if (result.contains("cell_ringing") && own_fit(result["cell_ringing"])) return result["cell_ringing"];
   // the cell's length from the velocity field's grid and cell, where that heavy part is loaded
   double lx = NAN;
   if (result.contains("velocity_field") && result["velocity_field"].is_object()) {

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "grainflow/run/cell_ringing.hpp"
+#include "grainflow/run/psi_ringing.hpp"
 #include "grainflow/sim/simulation.hpp"
 
 using namespace grainflow;
@@ -88,10 +89,18 @@ TEST(CellRinging, ARecordsPeakIsSetBesideTheAffinePeriod) {
   EXPECT_NEAR(r["affine_shear_period"].get<double>(), 198.9 / c_t, 1e-9);
   EXPECT_NEAR(r["period"].get<double>(), 10.9, 0.2);
   EXPECT_NEAR(r["period_over_affine"].get<double>(), r["period"].get<double>() / (198.9 / c_t), 1e-12);
-  // a record's own block is read as it is
+  // the curve is exact, so the fit gives back its ring
+  EXPECT_NEAR(r["weight"].get<double>(), 0.4, 1e-4);
+  EXPECT_NEAR(r["lifetime"].get<double>(), 40.0, 0.05);
+  EXPECT_NEAR(r["quality"].get<double>(), kPi * 40.0 / 10.9, 0.02);
+  EXPECT_TRUE(r["window_short"].get<bool>());  // the fit's 10 periods, 109 t_i, hold 2.7 of its lifetimes
+  // a record's own block is read as it is, where the fit made it; one read by the spectral area
+  // alone (before 2026-12-25) is fitted again from the curve
   nlohmann::json with_block = result;
-  with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}};
+  with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}, {"method", kRingingMethod}};
   EXPECT_EQ(record_cell_ringing(with_block)["found"], false);
+  with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}};
+  EXPECT_EQ(record_cell_ringing(with_block)["found"], true);
   // no psi at all
   EXPECT_EQ(cell_ringing(nlohmann::json::object(), 100.0)["found"], false);
 }

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "grainflow/core/random.hpp"
+#include "grainflow/measure/spectral_peak.hpp"
 #include "grainflow/run/psi_ringing.hpp"
 
 using namespace grainflow;
@@ -70,7 +71,7 @@ TEST(PsiRinging, ItsErrorsMatchTheScatterBetweenSeeds) {
   const int seeds = 10;
   for (int s = 0; s < seeds; ++s) {
     const nlohmann::json r = psi_ringing(ringing_grains(0.4, 5.0, 10.9, 40.0, dt, 100 + static_cast<std::uint64_t>(s)), 0, dt);
-    ASSERT_TRUE(r["period_stderr"].is_number());
+    ASSERT_TRUE(r["period_stderr"].is_number()) << s << ": " << r.dump();
     periods.push_back(r["period"].get<double>());
     weights.push_back(r["weight"].get<double>());
     se_p += r["period_stderr"].get<double>() / seeds;
@@ -83,7 +84,7 @@ TEST(PsiRinging, ItsErrorsMatchTheScatterBetweenSeeds) {
     return std::sqrt(ss / static_cast<double>(x.size() - 1));
   };
   // 10 seeds pin a standard deviation to about +-25%: a factor 2 either way is a wrong error
-  // (measured: weight 0.0042 against a scatter of 0.0037, period 0.0112 against 0.0079)
+  // (measured: weight 0.0047 against a scatter of 0.0052, period 0.0128 against 0.0087)
   EXPECT_GT(se_w / scatter(weights), 0.5) << se_w << " against " << scatter(weights);
   EXPECT_LT(se_w / scatter(weights), 2.0) << se_w << " against " << scatter(weights);
   EXPECT_GT(se_p / scatter(periods), 0.5) << se_p << " against " << scatter(periods);
@@ -100,7 +101,7 @@ TEST(PsiRinging, TheSteadyWindowsGroupsAloneGiveTheSameRing) {
   EXPECT_GT(late["weight_stderr"].get<double>(), all["weight_stderr"].get<double>());  // fewer groups
   EXPECT_NEAR(late["period"].get<double>(), 10.9, 3.0 * late["period_stderr"].get<double>() + 0.02 * 10.9);
   EXPECT_NEAR(late["weight"].get<double>(), 0.4, 3.0 * late["weight_stderr"].get<double>() + 0.04);
-  EXPECT_FALSE(late["band_clipped"].get<bool>());
+  EXPECT_TRUE(late["window_short"].get<bool>());  // the fit's 10 periods, 109 t_i, hold 2.7 of its 40 t_i
 }
 
 TEST(PsiRinging, AWeakRingIsSignificantAndANoisePeakIsNot) {
@@ -110,14 +111,54 @@ TEST(PsiRinging, AWeakRingIsSignificantAndANoisePeakIsNot) {
   ASSERT_TRUE(weak["found"].get<bool>());
   EXPECT_TRUE(weak["significant"].get<bool>()) << weak.dump();
   EXPECT_NEAR(weak["period"].get<double>(), 10.9, 0.05 * 10.9);
-  // no ring, 3 grains: psi's noise makes peaks of 0.01 and more, each within 3 of its errors
+  // no ring, 1 or 2 grains: psi's noise makes rings of 0.01 and more (in 6 of the 12 cases), each
+  // within 3 of its errors where every replicate holds it (3 of them), null where one does not
   int noise_peaks = 0;
-  for (std::uint64_t seed = 20; seed < 26; ++seed) {
-    const nlohmann::json r = psi_ringing(ringing_grains(0.0, 5.0, 10.9, 40.0, dt, seed, 3), 0, dt);
-    if (!r.value("found", false)) continue;
-    ++noise_peaks;
-    ASSERT_TRUE(r["weight_stderr"].is_number()) << r.dump();
-    EXPECT_FALSE(r["significant"].get<bool>()) << r.dump();
-  }
+  for (std::size_t grains : {1, 2})
+    for (std::uint64_t seed = 20; seed < 26; ++seed) {
+      const nlohmann::json r = psi_ringing(ringing_grains(0.0, 5.0, 10.9, 40.0, dt, seed, grains), 0, dt);
+      if (!r.value("found", false)) continue;
+      EXPECT_NE(r["significant"], true) << r.dump();
+      noise_peaks += r["weight_stderr"].is_number();
+    }
   EXPECT_GT(noise_peaks, 0);  // the rule was put to the test
+}
+
+TEST(PsiRinging, ARingOnASlowDecayIsFoundWithinItsErrors) {
+  // psi's make-up at (0.001, 1e-3) with 4x10^4 grains: a slow decay (68 t_i), a ring of 0.14
+  // lasting 22 t_i at 10.4 t_i, a window of 800 lags of 0.2777 t_i
+  const double dt = 0.2777, a = 0.14;
+  const nlohmann::json r = psi_ringing(ringing_grains(a, 68.0, 10.4, 22.0, dt, 31), 0, dt);
+  ASSERT_TRUE(r["found"].get<bool>());
+  ASSERT_TRUE(r["weight_stderr"].is_number());
+  const double weight = r["weight"].get<double>(), se = r["weight_stderr"].get<double>();
+  EXPECT_NEAR(weight, a, 3.0 * se + 0.1 * a) << weight << " +- " << se;
+  EXPECT_TRUE(r["significant"].get<bool>());
+  EXPECT_NEAR(r["period"].get<double>(), 10.4, 0.03 * 10.4);
+  EXPECT_NEAR(r["lifetime"].get<double>(), 22.0, 3.0 * r["lifetime_stderr"].get<double>() + 0.15 * 22.0);
+  EXPECT_FALSE(r["window_short"].get<bool>());  // 104 t_i hold 4.7 lifetimes
+}
+
+TEST(PsiRinging, TwoRingsSideBySideAreReadTogetherWhereTheSpectralAreaIsNot) {
+  // two rings of 0.07 at 10.4 and 9.7 t_i on psi's decays at (0.001, 1e-3): S has two maxima with a
+  // dip between, and the area read to the nearest minimum, as records before 2026-12-25 had it,
+  // closes at the dip
+  const double dt = 0.2777;
+  std::vector<double> psi(801);
+  for (std::size_t k = 0; k < psi.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    psi[k] = 0.35 * std::exp(-t / 3.4) + 0.44 * std::exp(-t / 68.0) +
+             0.07 * std::exp(-t / 40.0) * (std::cos(2.0 * std::numbers::pi * t / 10.4) + std::cos(2.0 * std::numbers::pi * t / 9.7));
+  }
+  const SpectralPeak area = strongest_oscillation(psi, dt, 4.0 * dt, 0.5 * dt * static_cast<double>(psi.size() - 1));
+  EXPECT_LT(area.weight, 0.6 * 0.14) << "the case no longer shows what the fit is for";
+  const RingFit f = psi_rings(psi, dt);
+  ASSERT_TRUE(f.converged);
+  ASSERT_FALSE(f.rings.empty());
+  double all = 0.0;
+  for (const Ring& r : f.rings) all += r.weight;
+  // one ring for the pair reads their sum to within the beat's shortening of its envelope
+  // (measured 0.164: +17%)
+  EXPECT_NEAR(all, 0.14, 0.2 * 0.14);
+  EXPECT_NEAR(f.rings.front().period, 10.05, 0.4);  // between the two
 }

@@ -17,6 +17,7 @@ struct SpectralPeak {
   bool found = false;   // S has a local maximum inside [min_period, max_period]
   double period = 0.0;  // 2 pi / omega at the maximum [the unit of dt]
   double weight = 0.0;  // the peak's share of c_0 (height above the baseline x half width)
+  double half_width = 0.0;  // the half width at half height [1 / the unit of dt]: a ring's 1 / lifetime
   double band_low_period = 0.0, band_high_period = 0.0;  // the band's edges as periods
   // the band reaches the end of the periods searched: the peak may hold more than it reads
   bool band_clipped = false;

@@ -17,14 +17,17 @@ namespace grainflow {
 double affine_shear_wave_speed(double contacts_per_grain, double kn, double kt, double rho);
 
 // {"found", "significant", "period", "period_stderr", "weight", "weight_stderr",
-//  "weight_all_peaks", "weight_all_peaks_stderr", "band_clipped", "affine_shear_speed",
-//  "affine_shear_period", "period_over_affine", "from"} of a record with psi.ringing (or only
-// psi's curve: then computed from it, without errors, "from": "psi curve"), observables.Z and
-// derived kn, kt, rho; lx the cell's length. {"found": false} where psi has no peak.
+//  "weight_all_peaks", "weight_all_peaks_stderr", "lifetime", "lifetime_stderr", "quality",
+//  "window_short", "affine_shear_speed", "affine_shear_period", "period_over_affine", "from",
+//  "method"} of a record with psi.ringing read by today's method (or only psi's curve, or a
+// reading by an older method: then fitted again from the curve, without errors, "from": "psi
+// curve"), observables.Z and derived kn, kt, rho; lx the cell's length. {"found": false} where
+// psi has no ring.
 nlohmann::json cell_ringing(const nlohmann::json& result, double lx);
 
-// a record's block, or, for a record written before it (2026-12-24), the same block computed
-// from its psi curve and its velocity field's cell length (null lengths where those are not loaded)
+// a record's block, or, for a record written before it (2026-12-24) or before the fit in time
+// (2026-12-25), the same block computed from its psi curve and its velocity field's cell length
+// (null lengths where those are not loaded)
 nlohmann::json record_cell_ringing(const nlohmann::json& result);
 
 }  // namespace grainflow

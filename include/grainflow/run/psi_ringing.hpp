@@ -1,36 +1,62 @@
 #pragma once
-// psi's ringing (issue 33, docs/model.md section 16): the peaks of psi's spectrum
-// (measure/spectral_peak.hpp), with errors over its origin groups. At low I in large cells the
-// cell's standing shear waves ring in psi (run/cell_ringing.hpp).
+// psi's ringing (issue 33, docs/model.md section 16): the damped rings in psi(t), found as peaks
+// of its spectrum (measure/spectral_peak.hpp) and read by a fit in time (measure/ring_fit.hpp),
+// with errors over its origin groups. At low I in large cells the cell's standing shear waves
+// ring in psi (run/cell_ringing.hpp).
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "grainflow/measure/autocorrelation.hpp"
-#include "grainflow/measure/spectral_peak.hpp"
+#include "grainflow/measure/ring_fit.hpp"
 
 namespace grainflow {
 
-// a spectral peak of psi below this share of psi(0) is not reported: at I = 0.1 the strongest
-// local maxima held 1e-4 to 6e-4 (the spectrum's noise), the cell's lowest shear wave at
-// 4x10^4 grains 0.17 to 0.62 (results/size-study/README.md)
+// a ring below this share of psi(0) is not reported: at I = 0.1 the spectrum's strongest local
+// maxima held 1e-4 to 6e-4 (its noise), the cell's lowest shear wave at 4x10^4 grains 0.14 to 0.55
+// (results/size-study/README.md)
 inline constexpr double kRingingPeakWeight = 0.01;
 
-// a peak is "significant" when its weight is this many of its errors above zero
+// a ring is "significant" when its weight is this many of its errors above zero
 inline constexpr double kSignificantRinging = 3.0;
 
-// psi's oscillations of weight at least kRingingPeakWeight, the strongest first, with periods
-// from 4 lags (resolved) to half the longest lag (two periods inside the data)
-std::vector<SpectralPeak> psi_oscillations(const std::vector<double>& psi, double dt);
+// the spectrum's peaks of at least this area are the fit's candidates: half the reported
+// weight, since the area under-reads a ring whose band the noise has closed (ring_fit.hpp)
+inline constexpr double kRingCandidateWeight = 0.005;
+inline constexpr std::size_t kMaxRings = 3;
+
+// a ring must last a third of its period (Q = pi tau / T >= 1): below that it is part of the decay
+inline constexpr double kMinRingQuality = 1.0;
+
+// the fit's window: this many of the longest candidate's periods, or psi's whole length if shorter
+// (the rings measured die out within 2-3 periods; the weights moved by at most 0.02 between 6, 10
+// and 15 periods and between decays of two and three exponentials, docs/model.md section 16)
+inline constexpr double kRingFitPeriods = 10.0;
+
+// the method, as records name it: a record whose psi.ringing names another was read by the
+// spectral area alone (before 2026-12-25), and its readers fit its curve again
+inline const std::string kRingingMethod =
+    "damped rings fitted in time: c(t) = b1 e^{-t/s1} + b2 e^{-t/s2} + sum_r e^{-t/tau_r} (A_r cos w_r t + B_r sin "
+    "w_r t) over 10 periods of the longest ring (or psi's length), Levenberg-Marquardt, from the peaks of psi's "
+    "Hann-tapered cosine transform between 4 lags and half the longest lag (area at least 0.005, at most 3); a ring's "
+    "weight is A_r, its share of psi(0); rings below 0.01, with Q = pi tau / T below 1, moved off their spectral "
+    "peak (by more than twice its half width), or overlapping a stronger one (frequencies closer than their summed "
+    "half widths) are dropped and the rest fitted again; errors by the "
+    "delete-one-group jackknife over the origin groups, their overlap in time counted";
+
+// psi's rings, the strongest first: the fit on psi's lags at spacing dt ("converged" false and no
+// rings where psi has none)
+RingFit psi_rings(const std::vector<double>& psi, double dt);
 
 // {"found", "significant", "period", "period_stderr", "weight", "weight_stderr", "weight_n_eff",
-//  "band", "band_clipped", "weight_all_peaks", "weight_all_peaks_stderr", "peaks", "method"} of
-// psi over its groups [first, end): the strongest peak, and the weights of all summed. Errors by
-// the delete-one-group jackknife: every replicate and the whole cut to the shortest of their
-// lags (a replicate without the one group that reached the longest lags is shorter, and its
-// taper would differ), each replicate reading every peak again inside the whole's band
-// (oscillation_near). "found": false where psi has none; the errors and "significant" are null
-// where a replicate lacks the strongest peak.
+//  "lifetime", "lifetime_stderr", "quality", "sine", "fit_to", "window_short", "rms",
+//  "weight_all_peaks", "weight_all_peaks_stderr", "peaks", "method"} of psi over its groups
+// [first, end): the strongest ring, and the weights of all summed. Errors by the delete-one-group
+// jackknife: every replicate and the whole cut to the shortest of their lags, each replicate
+// fitted again from the whole's rings. "window_short": the fit's window holds fewer than 3 of the
+// strongest ring's lifetimes, so its lifetime and the decay's trade off. "found": false where psi
+// has no ring; the errors and "significant" are null where a replicate's fit fails.
 nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, double dt);
 
 }  // namespace grainflow
