@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """The cell's standing shear waves in each record's psi (docs/model.md section 16, "The cell's
-standing shear waves"): the strongest peak's period against the affine shear wave's L_x / c_t,
-its weight (its share of <v_y^2>, hence of dv^2), the weight of every peak, and dv without them.
+standing shear waves"): the strongest ring's period against the affine shear wave's L_x / c_t,
+its weight (its share of <v_y^2>, hence of dv^2), its lifetime and quality factor Q = pi tau / T,
+the weight of every ring, and dv without them.
 
     /usr/bin/python3 tools/ringing_table.py [--grainflow build/grainflow] DB...
 
 The numbers are grainflow's own: `grainflow db export-csv --full` computes each record's
-cell_ringing block (run/cell_ringing.cpp), from its psi curve where the record is older than the
-block (then without errors). Records with no peak of weight 0.01 or more show "-".
+cell_ringing block (run/cell_ringing.cpp), fitted again from its psi curve where the record is older than the
+fit in time (2026-12-25; then without errors). Records with no ring of weight 0.01 or more show
+"-"; a lifetime marked * outlasts a third of the fit's window (`window_short`).
 """
 import argparse
 import csv
@@ -39,8 +41,8 @@ def main():
         out = subprocess.run([args.grainflow, "db", "export-csv", db, "--full"], check=True, capture_output=True, text=True)
         rows += [r for r in csv.DictReader(io.StringIO(out.stdout)) if r["status"] == "completed"]
     rows.sort(key=lambda r: (float(r["K"]), float(r["I"]), int(r["N"]), int(r["seed"])))
-    print("| K | I | N | seed | Z | period [t_i] | L_x/c_t [t_i] | ratio | weight | all peaks | dv/(gd d) | dv sqrt(1 - all) | Psi gd |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| K | I | N | seed | Z | period [t_i] | L_x/c_t [t_i] | ratio | weight | lifetime [t_i] | Q | all rings | dv/(gd d) | dv sqrt(1 - all) | Psi gd |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         t, t_aff = number(r, "ringing_period"), number(r, "ringing_affine_shear_period")
         w, w_all, dv = number(r, "ringing_weight"), number(r, "ringing_weight_all_peaks"), number(r, "dv_over_gd")
@@ -48,7 +50,9 @@ def main():
         ratio = t / t_aff if t is not None and t_aff else None
         print(f"| {float(r['K']):g} | {float(r['I']):g} | {r['N']} | {r['seed']} | {fmt(number(r, 'Z'), 4)} "
               f"| {fmt(t, 4, number(r, 'ringing_period_stderr'))} | {fmt(t_aff, 4)} | {fmt(ratio, 3)} "
-              f"| {fmt(w, 3, number(r, 'ringing_weight_stderr'))} | {fmt(w_all, 3, number(r, 'ringing_weight_all_peaks_stderr'))} "
+              f"| {fmt(w, 3, number(r, 'ringing_weight_stderr'))} "
+              f"| {fmt(number(r, 'ringing_lifetime'), 3, number(r, 'ringing_lifetime_stderr'))}{'*' if r.get('ringing_window_short') == '1' else ''} "
+              f"| {fmt(number(r, 'ringing_quality'), 2)} | {fmt(w_all, 3, number(r, 'ringing_weight_all_peaks_stderr'))} "
               f"| {fmt(dv, 4)} | {fmt(rest, 4)} | {fmt(number(r, 'Psi_gd'), 3)} |")
     return 0
 
