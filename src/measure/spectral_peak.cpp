@@ -44,60 +44,50 @@ Grid spectrum_between(const std::vector<double>& c, double dt, double omega_lo, 
   return g;
 }
 
-// S above the straight baseline between S at grid points lo and hi (the band's edges)
-struct Excess {
-  const Grid& g;
-  std::size_t lo, hi;
-  double operator()(std::size_t i) const {
-    const double w_lo = g.omega[lo], w_hi = g.omega[hi];
-    return g.s[i] - (g.s[lo] + (g.s[hi] - g.s[lo]) * (g.omega[i] - w_lo) / (w_hi - w_lo));
-  }
-};
-
-// The peak at m inside the band [lo, hi] (lo < m < hi), its share of c_0 read as a Lorentzian's:
-// S - baseline = H / (1 + ((omega - omega_0) / gamma)^2) holds (1/pi) int = H gamma, the ring
-// a e^{-t/tau_r} cos(omega_0 t) having H = a tau_r and gamma = 1/tau_r. H is read at the maximum
-// and gamma as the mean half width at half H of the two sides (the excess is 0 at both band
-// edges, so both reach it). A ring is a Lorentzian only while it dies out inside the taper:
-// beside a decay as psi's (a e^{-t/5} + ring, a = 0.2-0.6, period 10.9, window n dt = 160) it reads
-// 0.41-0.71 of the ring's weight for tau_r = n dt / 16, 0.77-0.91 for n dt / 8, 0.99-1.06 for
-// n dt / 4, 1.18-1.22 for n dt / 2, and up to pi/2 for a ring that does not decay, which takes the
-// taper's shape (test SpectralPeak.TheWeightIsALorentziansForRingsShorterThanTheWindow holds
-// a = 0.4's 0.865, 1.039, 1.204 and 1.633 at n dt / 8, / 4, / 2 and undecayed). The
-// rings measured live 15-40 t_i against windows of 70-157 t_i (docs/model.md section 16).
-SpectralPeak peak_in_band(const Grid& g, std::size_t lo, std::size_t hi, std::size_t m) {
-  const Excess excess{g, lo, hi};
-  const double h = excess(m);
-  double width = 0.0;
-  for (std::size_t i = m; i > lo; --i)  // below the peak
-    if (excess(i - 1) <= 0.5 * h) {
-      const double f = (excess(i) - 0.5 * h) / (excess(i) - excess(i - 1));
-      width += g.omega[m] - (g.omega[i] - f * (g.omega[i] - g.omega[i - 1]));
-      break;
-    }
-  for (std::size_t i = m; i < hi; ++i)  // above it
-    if (excess(i + 1) <= 0.5 * h) {
-      const double f = (excess(i) - 0.5 * h) / (excess(i) - excess(i + 1));
-      width += (g.omega[i] + f * (g.omega[i + 1] - g.omega[i])) - g.omega[m];
-      break;
-    }
-  // the maximum of the excess between grid points, the parabola through m - 1, m, m + 1 (on the
-  // excess, so that the decay's slope under the peak does not move it; the grid's step is 1.7%
-  // of the period at 4x10^4 grains' ring, 7% at 1.6x10^5 grains')
-  const double a = excess(m - 1), c = excess(m + 1), curvature = a - 2.0 * h + c;
-  const double shift = curvature < 0.0 ? std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5) : 0.0;
-  SpectralPeak p;
-  p.found = true;
-  p.period = 2.0 * std::numbers::pi / (g.omega[m] + shift * (g.omega[m + 1] - g.omega[m]));
-  p.weight = h > 0.0 ? h * 0.5 * width : 0.0;
-  p.half_width = 0.5 * width;
-  p.band_low_period = 2.0 * std::numbers::pi / g.omega[hi];
-  p.band_high_period = 2.0 * std::numbers::pi / g.omega[lo];
-  return p;
+// where S crosses `level` between grid points i and j (S above it at i, not above at j)
+double crossing(const Grid& g, std::size_t i, std::size_t j, double level) {
+  const double f = (g.s[i] - level) / (g.s[i] - g.s[j]);
+  return g.omega[i] + f * (g.omega[j] - g.omega[i]);
 }
 
-bool interior_maximum(const Grid& g, std::size_t i) {
-  return i > 0 && i + 1 < g.s.size() && g.s[i] > g.s[i - 1] && g.s[i] >= g.s[i + 1];
+// The peak at the local maximum m read by its prominence: the lowest point of S on each side
+// before S rises above S_m or the search ends, the higher of the two the base; the height above
+// the base times the half width at half that height is a Lorentzian's area. A flat base at the
+// higher minimum, not a line to the nearer one: two resolved rings side by side dip between
+// them, and a band closed at the dip read each as a fraction of itself (psi at (0.001, 1e-3),
+// 4x10^4 grains: 0.019 of a ring the fit in time reads as 0.141, measure/ring_fit.hpp).
+SpectralPeak prominent_peak(const Grid& g, std::size_t m) {
+  const std::size_t n = g.s.size();
+  std::size_t low_left = m, low_right = m, end_left = m, end_right = m;
+  for (std::size_t i = m; i-- > 0 && g.s[i] <= g.s[m]; end_left = i)
+    if (g.s[i] < g.s[low_left]) low_left = i;
+  for (std::size_t i = m + 1; i < n && g.s[i] <= g.s[m]; end_right = i, ++i)
+    if (g.s[i] < g.s[low_right]) low_right = i;
+  const bool left_sets = g.s[low_left] >= g.s[low_right];
+  const double base = left_sets ? g.s[low_left] : g.s[low_right], height = g.s[m] - base;
+  SpectralPeak p;
+  if (!(height > 0.0)) return p;
+  // the half width at half height, each side's crossing interpolated; both sides reach it, since
+  // each side's minimum is at or below the base
+  const double half = base + 0.5 * height;
+  std::size_t lo = m, hi = m;
+  while (lo > 0 && g.s[lo - 1] > half) --lo;
+  while (hi + 1 < n && g.s[hi + 1] > half) ++hi;
+  const double w_lo = lo > 0 ? crossing(g, lo, lo - 1, half) : g.omega[0];
+  const double w_hi = hi + 1 < n ? crossing(g, hi, hi + 1, half) : g.omega[n - 1];
+  // the maximum between grid points, the parabola through m - 1, m, m + 1 (the grid's step is
+  // 1.7% of the period at 4x10^4 grains' ring, 7% at 1.6x10^5 grains')
+  const double a = g.s[m - 1], c = g.s[m + 1], curvature = a - 2.0 * g.s[m] + c;
+  const double shift = curvature < 0.0 ? std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5) : 0.0;
+  p.found = true;
+  p.period = 2.0 * std::numbers::pi / (g.omega[m] + shift * (g.omega[m + 1] - g.omega[m]));
+  p.half_width = 0.5 * (w_hi - w_lo);
+  p.weight = height * p.half_width;
+  p.band_low_period = 2.0 * std::numbers::pi / g.omega[end_right];
+  p.band_high_period = 2.0 * std::numbers::pi / g.omega[end_left];
+  // clipped: the side that set the base ran to the search's end, S still falling there
+  p.band_clipped = left_sets ? low_left == 0 : low_right == n - 1;
+  return p;
 }
 
 }  // namespace
@@ -106,49 +96,19 @@ std::vector<SpectralPeak> oscillations(const std::vector<double>& c, double dt, 
   std::vector<SpectralPeak> peaks;
   if (c.size() < 4 || !(dt > 0.0) || !(min_period > 0.0) || !(max_period > min_period)) return peaks;
   const Grid g = spectrum_between(c, dt, 2.0 * std::numbers::pi / max_period, 2.0 * std::numbers::pi / min_period);
-  for (std::size_t m = 0; m < g.s.size(); ++m) {
-    if (!interior_maximum(g, m)) continue;
-    // the band: to the nearest minimum of S on either side, and no wider on one side than on
-    // the other. Above a ring S often falls to the end of the search without a minimum; a
-    // baseline drawn to there sat above the decay under the peak and read the weight of a ring
-    // lasting n dt / 8 as 0.61-0.86 of it, against 0.77-0.91 with the band made symmetric.
-    std::size_t lo = m, hi = m;
-    while (lo > 0 && g.s[lo - 1] <= g.s[lo]) --lo;
-    while (hi + 1 < g.s.size() && g.s[hi + 1] <= g.s[hi]) ++hi;
-    const std::size_t half = std::min(m - lo, hi - m);
-    SpectralPeak p = peak_in_band(g, m - half, m + half, m);
-    // clipped: the side that set the width ended at the search's end, S still falling there
-    p.band_clipped = (half == m - lo && lo == 0) || (half == hi - m && hi + 1 == g.s.size());
-    peaks.push_back(p);
+  for (std::size_t m = 1; m + 1 < g.s.size(); ++m) {
+    if (!(g.s[m] > g.s[m - 1] && g.s[m] >= g.s[m + 1])) continue;
+    const SpectralPeak p = prominent_peak(g, m);
+    if (p.found) peaks.push_back(p);
   }
-  std::stable_sort(peaks.begin(), peaks.end(), [](const SpectralPeak& a, const SpectralPeak& b) { return a.weight > b.weight; });
+  std::stable_sort(peaks.begin(), peaks.end(),
+                   [](const SpectralPeak& a, const SpectralPeak& b) { return a.weight > b.weight; });
   return peaks;
 }
 
 SpectralPeak strongest_oscillation(const std::vector<double>& c, double dt, double min_period, double max_period) {
   const std::vector<SpectralPeak> peaks = oscillations(c, dt, min_period, max_period);
   return peaks.empty() ? SpectralPeak{} : peaks.front();
-}
-
-double summed_weight(const std::vector<SpectralPeak>& peaks) {
-  double sum = 0.0;
-  for (const SpectralPeak& p : peaks) sum += p.weight;
-  return sum;
-}
-
-SpectralPeak oscillation_near(const std::vector<double>& c, double dt, const SpectralPeak& near) {
-  if (!near.found || c.size() < 4 || !(dt > 0.0)) return {};
-  const double two_pi = 2.0 * std::numbers::pi;
-  const Grid g = spectrum_between(c, dt, two_pi / near.band_high_period, two_pi / near.band_low_period);
-  // the highest local maximum of S inside the reference band (the nearest to the reference's
-  // period could be a wiggle of the noise beside it)
-  std::size_t pick = g.s.size();
-  for (std::size_t i = 0; i < g.s.size(); ++i)
-    if (interior_maximum(g, i) && (pick == g.s.size() || g.s[i] > g.s[pick])) pick = i;
-  if (pick == g.s.size()) return {};
-  SpectralPeak out = peak_in_band(g, 0, g.s.size() - 1, pick);  // the reference band: replicates read the same thing
-  out.band_clipped = near.band_clipped;
-  return out;
 }
 
 }  // namespace grainflow

@@ -26,7 +26,9 @@ std::vector<double> curve(const nlohmann::json& j) {
   return out;
 }
 
-// the ring an older record's psi curve holds, as psi_ringing would report it without errors
+// the ring an older record's psi curve holds, as psi_ringing would report it without errors (from
+// the stored curve: psi_ringing fitted it cut to the lags every replicate reaches, which may be
+// fewer)
 nlohmann::json ring_from_curve(const nlohmann::json& psi) {
   const double dt = number_at(psi, {"dt"});
   const RingFit fit = std::isfinite(dt) && psi.contains("psi") ? psi_rings(curve(psi["psi"]), dt) : RingFit{};
@@ -35,14 +37,14 @@ nlohmann::json ring_from_curve(const nlohmann::json& psi) {
   const double fit_to = static_cast<double>(fit.lags - 1) * dt;
   double all = 0.0;
   for (const Ring& q : fit.rings) all += q.weight;
-  return {{"found", true},          {"period", r.period},          {"weight", r.weight},
-          {"lifetime", r.lifetime}, {"quality", r.quality()},      {"window_short", fit_to < 3.0 * r.lifetime},
+  return {{"found", true},          {"period", r.period},     {"weight", r.weight},
+          {"lifetime", r.lifetime}, {"quality", r.quality()}, {"window_short", fit_to < 3.0 * r.lifetime},
           {"weight_all_peaks", all}};
 }
 
 // the record's own reading, where it is the fit's (older records read the spectrum's area)
 bool own_fit(const nlohmann::json& block) {
-  return block.is_object() && block.contains("method") && block["method"] == kRingingMethod;
+  return block.is_object() && block.value("method_version", 0) == kRingingMethodVersion;
 }
 }  // namespace
 
@@ -51,10 +53,11 @@ nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
   const bool own = result["psi"].contains("ringing") && own_fit(result["psi"]["ringing"]);
   const std::string from = own ? "psi.ringing" : "psi curve";
   const nlohmann::json peak = own ? result["psi"]["ringing"] : ring_from_curve(result["psi"]);
-  if (!peak.value("found", false)) return {{"found", false}, {"from", from}, {"method", kRingingMethod}};
-  const double c_t = affine_shear_wave_speed(number_at(result, {"observables", "Z", "value"}),
-                                             number_at(result, {"derived", "kn"}),
-                                             number_at(result, {"derived", "kt"}), number_at(result, {"derived", "rho"}));
+  if (!peak.value("found", false))
+    return {{"found", false}, {"from", from}, {"method", kRingingMethod}, {"method_version", kRingingMethodVersion}};
+  const double c_t =
+      affine_shear_wave_speed(number_at(result, {"observables", "Z", "value"}), number_at(result, {"derived", "kn"}),
+                              number_at(result, {"derived", "kt"}), number_at(result, {"derived", "rho"}));
   const double period = number_at(peak, {"period"}), affine = lx / c_t;
   auto field = [&](const char* key) { return peak.contains(key) ? peak[key] : nlohmann::json(nullptr); };
   return {{"found", true},
@@ -73,7 +76,8 @@ nlohmann::json cell_ringing(const nlohmann::json& result, double lx) {
           {"affine_shear_period", or_null(affine)},
           {"period_over_affine", or_null(period / affine)},
           {"from", from},
-          {"method", kRingingMethod}};
+          {"method", kRingingMethod},
+          {"method_version", kRingingMethodVersion}};
 }
 
 nlohmann::json record_cell_ringing(const nlohmann::json& result) {
@@ -82,7 +86,8 @@ nlohmann::json record_cell_ringing(const nlohmann::json& result) {
   double lx = NAN;
   if (result.contains("velocity_field") && result["velocity_field"].is_object()) {
     const nlohmann::json& f = result["velocity_field"];
-    const std::vector<double> grid = curve(f.value("grid", nlohmann::json())), cell = curve(f.value("cell", nlohmann::json()));
+    const std::vector<double> grid = curve(f.value("grid", nlohmann::json())),
+                              cell = curve(f.value("cell", nlohmann::json()));
     if (!grid.empty() && !cell.empty()) lx = grid[0] * cell[0];
   }
   return cell_ringing(result, lx);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "grainflow/measure/mean_error.hpp"
 #include "grainflow/measure/spectral_peak.hpp"
@@ -12,59 +13,31 @@ namespace grainflow {
 
 namespace {
 
+double omega_of(const Ring& r) { return 2.0 * std::numbers::pi / r.period; }
+
 // a spectral peak as the fit's start: its ring, and how far the fit may move its frequency
 struct Candidate {
   Ring guess;
   double omega = 0.0, reach = 0.0;
 };
 
-// the spectrum's peaks as the fit's starting rings, on a grid four times finer than the taper's
-// resolution: each local maximum of S with its prominence (its height above the higher of the
-// lowest points between it and a higher maximum, or the end of the search, on either side) and
-// its half width at half that height. Prominence, not the nearest minimum: two resolved rings side
-// by side (psi at (0.001, 1e-3), 4x10^4 grains, maxima at 10.4 and 9.7 t_i) dip between them, and
-// a band closed at the dip read each as a fraction of itself. Ranked by prominence x half width
-// (a Lorentzian's area), each at least kRingCandidateWeight, none within two resolutions of a
-// stronger one, at most kMaxRings.
+// the spectrum's peaks (ranked by their prominence's area, measure/spectral_peak.hpp) as the
+// fit's starting rings: each of area at least kRingCandidateWeight, none within two of the
+// taper's resolutions of a stronger one, at most kMaxRings
 std::vector<Candidate> candidates(const std::vector<double>& psi, double dt) {
-  const double longest = dt * static_cast<double>(psi.size() > 0 ? psi.size() - 1 : 0);
+  if (!(dt > 0.0) || psi.size() < 4) return {};
+  const double longest = dt * static_cast<double>(psi.size() - 1);
   const double resolution = 2.0 * std::numbers::pi / (static_cast<double>(psi.size()) * dt);
-  std::vector<double> omega;
-  for (double w = 2.0 * std::numbers::pi / (0.5 * longest); w <= 2.0 * std::numbers::pi / (4.0 * dt); w += 0.25 * resolution)
-    omega.push_back(w);
-  if (psi.size() < 4 || omega.size() < 3) return {};
-  const std::vector<double> s = cosine_spectrum(psi, dt, omega);
-  const std::size_t n = s.size();
-  struct Peak {
-    std::size_t at;
-    double area, half_width;
-  };
-  std::vector<Peak> peaks;
-  for (std::size_t m = 1; m + 1 < n; ++m) {
-    if (!(s[m] > s[m - 1] && s[m] >= s[m + 1])) continue;
-    // the lowest point on each side before a higher maximum or the end
-    double low_left = s[m], low_right = s[m];
-    for (std::size_t i = m; i-- > 0 && s[i] <= s[m];) low_left = std::min(low_left, s[i]);
-    for (std::size_t i = m + 1; i < n && s[i] <= s[m]; ++i) low_right = std::min(low_right, s[i]);
-    const double prominence = s[m] - std::max(low_left, low_right), half = s[m] - 0.5 * prominence;
-    if (!(prominence > 0.0)) continue;
-    std::size_t lo = m, hi = m;
-    while (lo > 0 && s[lo - 1] > half) --lo;
-    while (hi + 1 < n && s[hi + 1] > half) ++hi;
-    const double half_width = 0.5 * (omega[std::min(hi + 1, n - 1)] - omega[lo > 0 ? lo - 1 : 0]);
-    peaks.push_back({m, prominence * half_width, half_width});
-  }
-  std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.area > b.area; });
   std::vector<Candidate> out;
-  for (const Peak& p : peaks) {
-    if (p.area < kRingCandidateWeight || out.size() == kMaxRings) break;
-    const double w = omega[p.at];
-    if (std::any_of(out.begin(), out.end(), [&](const Candidate& c) { return std::abs(c.omega - w) < 2.0 * resolution; }))
-      continue;
+  for (const SpectralPeak& p : oscillations(psi, dt, 4.0 * dt, 0.5 * longest)) {
+    if (p.weight < kRingCandidateWeight || out.size() == kMaxRings) break;
+    const double omega = 2.0 * std::numbers::pi / p.period;
+    auto near = [&](const Candidate& c) { return std::abs(c.omega - omega) < 2.0 * resolution; };
+    if (std::any_of(out.begin(), out.end(), near)) continue;
     Candidate c;
-    c.guess.period = 2.0 * std::numbers::pi / w;
-    c.guess.lifetime = std::clamp(1.0 / p.half_width, 0.5 * c.guess.period, longest);
-    c.omega = w;
+    c.guess.period = p.period;
+    c.guess.lifetime = std::clamp(p.half_width > 0.0 ? 1.0 / p.half_width : p.period, 0.5 * p.period, longest);
+    c.omega = omega;
     // the fit reads the peak the spectrum found, not another: a ring that leaves its peak's
     // half width (twice, or two resolutions where the peak is narrower) has joined a neighbour
     c.reach = 2.0 * std::max(p.half_width, resolution);
@@ -73,23 +46,28 @@ std::vector<Candidate> candidates(const std::vector<double>& psi, double dt) {
   return out;
 }
 
-// the index of the ring to drop, or -1 where every ring holds: too weak, too damped, outside the
-// periods searched, moved off its peak, or overlapping a stronger one; the weakest such first
-long failing_ring(const RingFit& f, const std::vector<Candidate>& from, double dt, double longest) {
-  long worst = -1;
-  auto weaker = [&](std::size_t i) { return worst < 0 || f.rings[i].weight < f.rings[static_cast<std::size_t>(worst)].weight; };
+// the ring to drop, where one fails: first by its own rules (too weak, too damped, outside the
+// periods searched, moved off its peak), the weakest such first; then, among rings that pass
+// those, the weaker of two that overlap (frequencies closer than their summed half widths)
+std::optional<std::size_t> failing_ring(const RingFit& f, const std::vector<Candidate>& from, double dt,
+                                        double longest) {
+  std::optional<std::size_t> worst;
+  auto keep_weakest = [&](std::size_t i) {
+    if (!worst || f.rings[i].weight < f.rings[*worst].weight) worst = i;
+  };
   for (std::size_t i = 0; i < f.rings.size(); ++i) {
     const Ring& r = f.rings[i];
-    const double omega = 2.0 * std::numbers::pi / r.period;
-    bool fails = r.weight < kRingingPeakWeight || r.quality() < kMinRingQuality || r.period < 4.0 * dt ||
-                 r.period > 0.5 * longest || std::abs(omega - from[i].omega) > from[i].reach;
-    for (std::size_t j = 0; j < f.rings.size() && !fails; ++j) {
-      const Ring& s = f.rings[j];
-      const double gap = std::abs(omega - 2.0 * std::numbers::pi / s.period);
-      fails = j != i && s.weight > r.weight && gap < 1.0 / r.lifetime + 1.0 / s.lifetime;
-    }
-    if (fails && weaker(i)) worst = static_cast<long>(i);
+    if (r.weight < kRingingPeakWeight || r.quality() < kMinRingQuality || r.period < 4.0 * dt ||
+        r.period > 0.5 * longest || std::abs(omega_of(r) - from[i].omega) > from[i].reach)
+      keep_weakest(i);
   }
+  if (worst) return worst;
+  for (std::size_t i = 0; i < f.rings.size(); ++i)
+    for (std::size_t j = 0; j < f.rings.size(); ++j) {
+      const Ring &r = f.rings[i], &s = f.rings[j];
+      if (j != i && s.weight > r.weight && std::abs(omega_of(r) - omega_of(s)) < 1.0 / r.lifetime + 1.0 / s.lifetime)
+        keep_weakest(i);
+    }
   return worst;
 }
 
@@ -105,6 +83,13 @@ double summed_ring_weight(const RingFit& f) {
   return sum;
 }
 
+// a replicate's ring is the whole's where it stays within the whole ring's half width (1 / its
+// lifetime) of its frequency: a replicate's fit that swapped or merged rings is not a reading of it
+bool same_ring(const Ring& replicate, const Ring& whole) {
+  return std::isfinite(replicate.weight) && replicate.period > 0.0 &&
+         std::abs(omega_of(replicate) - omega_of(whole)) <= 1.0 / whole.lifetime;
+}
+
 }  // namespace
 
 RingFit psi_rings(const std::vector<double>& psi, double dt) {
@@ -114,17 +99,24 @@ RingFit psi_rings(const std::vector<double>& psi, double dt) {
     std::vector<Ring> guesses;
     for (const Candidate& c : from) guesses.push_back(c.guess);
     const RingFit f = fit_rings(psi, dt, guesses, fit_window(from, longest));
-    if (!f.converged) {  // a weak candidate's ring can run off (its lifetime to 0): fit without it
-      from.pop_back();
-      continue;
+    std::optional<std::size_t> drop;
+    if (!f.converged) {
+      // the ring whose parameters ran off (a non-finite weight or lifetime), else the
+      // lowest-ranked candidate
+      for (std::size_t i = 0; i < f.rings.size() && !drop; ++i)
+        if (!(std::isfinite(f.rings[i].weight) && std::isfinite(f.rings[i].lifetime) && f.rings[i].lifetime > 0.0))
+          drop = i;
+      if (!drop) drop = from.size() - 1;
+    } else {
+      drop = failing_ring(f, from, dt, longest);
     }
-    const long drop = failing_ring(f, from, dt, longest);
-    if (drop < 0) {
+    if (!drop) {
       RingFit sorted = f;
-      std::stable_sort(sorted.rings.begin(), sorted.rings.end(), [](const Ring& a, const Ring& b) { return a.weight > b.weight; });
+      auto stronger = [](const Ring& a, const Ring& b) { return a.weight > b.weight; };
+      std::stable_sort(sorted.rings.begin(), sorted.rings.end(), stronger);
       return sorted;
     }
-    from.erase(from.begin() + drop);
+    from.erase(from.begin() + static_cast<std::ptrdiff_t>(*drop));
   }
   return {};
 }
@@ -145,47 +137,60 @@ nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, 
   }
   whole.resize(lags);
   const RingFit fit = psi_rings(whole, dt);
-  if (fit.rings.empty()) return {{"found", false}, {"method", kRingingMethod}};
-  // every ring fitted again in each replicate, from the whole's
+  nlohmann::json out = {{"method", kRingingMethod}, {"method_version", kRingingMethodVersion}};
+  if (fit.rings.empty()) {
+    out["found"] = false;
+    return out;
+  }
+  // every ring fitted again in each replicate, from the whole's; the strongest's errors need it
+  // read in every replicate, the sum's every ring
   std::vector<double> periods, weights, lifetimes, weights_all;
-  bool every_replicate = true;
+  bool strongest_everywhere = true, all_everywhere = true;
   for (std::vector<double>& r : replicates) {
     r.resize(lags);
     const RingFit again = refit_rings(r, dt, fit);
-    every_replicate = every_replicate && again.converged;
-    if (!again.converged) break;
+    bool strongest_read = again.converged && same_ring(again.rings.front(), fit.rings.front());
+    bool all_read = strongest_read;
+    for (std::size_t k = 1; k < fit.rings.size() && all_read; ++k) all_read = same_ring(again.rings[k], fit.rings[k]);
+    strongest_everywhere = strongest_everywhere && strongest_read;
+    all_everywhere = all_everywhere && all_read;
+    if (!strongest_everywhere) break;
     periods.push_back(again.rings.front().period), weights.push_back(again.rings.front().weight);
     lifetimes.push_back(again.rings.front().lifetime), weights_all.push_back(summed_ring_weight(again));
   }
   // psi's groups overlap in time (an origin's lags reach 3 groups on), so the pseudo-values are
   // a correlated series: correlated_jackknife counts that, as for the diffusion's MSD
-  const bool errors = every_replicate && replicates.size() >= 4;
+  const bool errors = strongest_everywhere && replicates.size() >= 4;
+  const bool errors_all = errors && all_everywhere;
   const Ring& strongest = fit.rings.front();
   const MeanError w = errors ? correlated_jackknife(strongest.weight, weights) : MeanError{};
-  auto stderr_of = [&](double estimate, const std::vector<double>& loo) -> nlohmann::json {
-    return errors ? or_null(correlated_jackknife(estimate, loo).stderr_) : nlohmann::json(nullptr);
+  auto stderr_of = [&](bool have, double estimate, const std::vector<double>& loo) -> nlohmann::json {
+    return have ? or_null(correlated_jackknife(estimate, loo).stderr_) : nlohmann::json(nullptr);
   };
   nlohmann::json listed = nlohmann::json::array();
-  for (const Ring& r : fit.rings) listed.push_back({{"period", r.period}, {"weight", r.weight}, {"lifetime", r.lifetime}});
+  for (const Ring& r : fit.rings)
+    listed.push_back({{"period", r.period}, {"weight", r.weight}, {"lifetime", r.lifetime}});
   const double fit_to = static_cast<double>(fit.lags - 1) * dt;
-  return {{"found", true},
-          {"significant", errors ? nlohmann::json(strongest.weight > kSignificantRinging * w.stderr_) : nlohmann::json(nullptr)},
-          {"period", strongest.period},
-          {"period_stderr", stderr_of(strongest.period, periods)},
-          {"weight", strongest.weight},
-          {"weight_stderr", errors ? or_null(w.stderr_) : nlohmann::json(nullptr)},
-          {"weight_n_eff", errors ? nlohmann::json(w.n_effective) : nlohmann::json(nullptr)},
-          {"lifetime", strongest.lifetime},
-          {"lifetime_stderr", stderr_of(strongest.lifetime, lifetimes)},
-          {"quality", strongest.quality()},
-          {"sine", strongest.sine},
-          {"fit_to", fit_to},
-          {"window_short", fit_to < 3.0 * strongest.lifetime},
-          {"rms", fit.rms},
-          {"weight_all_peaks", summed_ring_weight(fit)},
-          {"weight_all_peaks_stderr", stderr_of(summed_ring_weight(fit), weights_all)},
-          {"peaks", listed},
-          {"method", kRingingMethod}};
+  // a ring is significant when its weight is kSignificantRinging of its errors above zero
+  out["found"] = true;
+  out["significant"] =
+      errors ? nlohmann::json(strongest.weight > kSignificantRinging * w.stderr_) : nlohmann::json(nullptr);
+  out["period"] = strongest.period;
+  out["period_stderr"] = stderr_of(errors, strongest.period, periods);
+  out["weight"] = strongest.weight;
+  out["weight_stderr"] = errors ? or_null(w.stderr_) : nlohmann::json(nullptr);
+  out["weight_n_eff"] = errors ? nlohmann::json(w.n_effective) : nlohmann::json(nullptr);
+  out["lifetime"] = strongest.lifetime;
+  out["lifetime_stderr"] = stderr_of(errors, strongest.lifetime, lifetimes);
+  out["quality"] = strongest.quality();
+  out["sine"] = strongest.sine;
+  out["fit_to"] = fit_to;
+  out["window_short"] = fit_to < 3.0 * strongest.lifetime;
+  out["rms"] = fit.rms;
+  out["weight_all_peaks"] = summed_ring_weight(fit);
+  out["weight_all_peaks_stderr"] = stderr_of(errors_all, summed_ring_weight(fit), weights_all);
+  out["peaks"] = listed;
+  return out;
 }
 
 }  // namespace grainflow

@@ -13,7 +13,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // b1 e^{-t/s1} + b2 e^{-t/s2} + sum of rings, at lags k dt
-std::vector<double> curve(double b1, double s1, double b2, double s2, const std::vector<Ring>& rings, double dt, std::size_t n) {
+std::vector<double> curve(double b1, double s1, double b2, double s2, const std::vector<Ring>& rings, double dt,
+                          std::size_t n) {
   std::vector<double> c(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -58,7 +59,8 @@ TEST(RingFit, AnExactCurveGivesBackItsRingAndDecay) {
 TEST(RingFit, TwoRingsAreReadApart) {
   // the cell's lowest shear wave and the wave of half its length
   const double dt = 0.2;
-  const std::vector<double> c = curve(0.4, 1.0, 0.25, 12.0, {ring(0.25, 0.0, 21.0, 30.0), ring(0.06, 0.01, 10.6, 15.0)}, dt, 801);
+  const std::vector<double> c =
+      curve(0.4, 1.0, 0.25, 12.0, {ring(0.25, 0.0, 21.0, 30.0), ring(0.06, 0.01, 10.6, 15.0)}, dt, 801);
   const RingFit f = fit_rings(c, dt, {ring(0.0, 0.0, 20.0, 20.0), ring(0.0, 0.0, 11.0, 20.0)}, 160.0);
   ASSERT_TRUE(f.converged);
   ASSERT_EQ(f.rings.size(), 2u);

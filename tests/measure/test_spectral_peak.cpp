@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <tuple>
 #include <utility>
-#include <numbers>
 
 #include "grainflow/measure/spectral_peak.hpp"
 
@@ -30,7 +30,8 @@ TEST(SpectralPeak, TheSpectrumIntegratesToTheVarianceAtLagZero) {
   const std::vector<double> c = decay_and_ringing(0.4, 5.0, 10.9, 40.0, dt, 801);
   std::vector<double> omega;
   const std::size_t points = 20000;
-  for (std::size_t i = 0; i <= points; ++i) omega.push_back(kPi / dt * static_cast<double>(i) / static_cast<double>(points));
+  for (std::size_t i = 0; i <= points; ++i)
+    omega.push_back(kPi / dt * static_cast<double>(i) / static_cast<double>(points));
   const std::vector<double> s = cosine_spectrum(c, dt, omega);
   double integral = 0.0;
   for (std::size_t i = 0; i < points; ++i) integral += 0.5 * (s[i] + s[i + 1]) * (omega[i + 1] - omega[i]);
@@ -39,7 +40,7 @@ TEST(SpectralPeak, TheSpectrumIntegratesToTheVarianceAtLagZero) {
 
 TEST(SpectralPeak, FindsARingingsPeriodAndItsShare) {
   // the shape of psi at 4x10^4 grains, I = 0.002 (period 10.9 t_i), and weaker ones: the
-  // straight baseline under the peak sits above the decay's convex tail, so a weak ring reads low
+  // base under the peak sits on the decay's slope, so a weak ring reads low (0.76 of 0.1)
   for (auto [a, tolerance] : {std::pair{0.6, 0.1}, std::pair{0.4, 0.1}, std::pair{0.2, 0.2}, std::pair{0.1, 0.3}}) {
     const double dt = 0.2;
     const std::vector<double> c = decay_and_ringing(a, 5.0, 10.9, 40.0, dt, 801);
@@ -49,10 +50,9 @@ TEST(SpectralPeak, FindsARingingsPeriodAndItsShare) {
     EXPECT_NEAR(p.weight, a, tolerance * a) << a;
     EXPECT_LT(p.band_low_period, 10.9);
     EXPECT_GT(p.band_high_period, 10.9);
-    // a replicate of the same curve reads the same peak in the same band
-    const SpectralPeak again = oscillation_near(c, dt, p);
-    ASSERT_TRUE(again.found);
-    EXPECT_NEAR(again.period, p.period, 1e-9);
+    // the half width is the ring's 1 / lifetime, widened by the taper's resolution (2 pi / 160)
+    EXPECT_GT(p.half_width, 1.0 / 40.0) << a;
+    EXPECT_LT(p.half_width, 1.0 / 40.0 + 2.0 * kPi / 160.0) << a;
   }
 }
 
@@ -81,8 +81,10 @@ TEST(SpectralPeak, TwoRingsAreTwoPeaksTheStrongerFirst) {
   ASSERT_GE(peaks.size(), 2u);
   EXPECT_NEAR(peaks[0].period, 21.0, 0.03 * 21.0);
   EXPECT_NEAR(peaks[1].period, 10.6, 0.03 * 10.6);
-  EXPECT_NEAR(peaks[0].weight, 0.2, 0.3 * 0.2);
-  // a weak ring on the flank of a stronger one reads low (the straight baseline): 0.080 for 0.1
+  // beside the decay the prominence's base sits on its slope, so both read low (0.117 for 0.2,
+  // 0.051 for 0.1): a ranking and a start for the fit in time, not a reading
+  EXPECT_GT(peaks[0].weight, 0.4 * 0.2);
+  EXPECT_LT(peaks[0].weight, 1.2 * 0.2);
   EXPECT_GT(peaks[1].weight, 0.4 * 0.1);
   EXPECT_LT(peaks[1].weight, 1.2 * 0.1);
   for (std::size_t k = 2; k < peaks.size(); ++k) EXPECT_LT(peaks[k].weight, 0.01);  // nothing else rings
@@ -91,9 +93,10 @@ TEST(SpectralPeak, TwoRingsAreTwoPeaksTheStrongerFirst) {
 TEST(SpectralPeak, TheWeightIsALorentziansForRingsShorterThanTheWindow) {
   // the window is n dt = 160; a ring of 0.4 lasting tau_r beside psi's decay
   const double dt = 0.2, a = 0.4;
-  // {tau_r, lowest and highest reading of a}: the calibration in spectral_peak.cpp
-  for (auto [tau_r, low, high] : {std::tuple{20.0, 0.80, 0.92}, std::tuple{40.0, 0.98, 1.10}, std::tuple{80.0, 1.1, 1.3},
-                                  std::tuple{1e6, 1.5, 1.7}}) {
+  // {tau_r, lowest and highest reading of a}: a Lorentzian's area is exact for a ring dying out inside the taper
+  // (measured 0.760, 0.981, 1.171, 1.632)
+  for (auto [tau_r, low, high] : {std::tuple{20.0, 0.70, 0.82}, std::tuple{40.0, 0.92, 1.04},
+                                  std::tuple{80.0, 1.1, 1.25}, std::tuple{1e6, 1.55, 1.7}}) {
     const SpectralPeak p = strongest_oscillation(decay_and_ringing(a, 5.0, 10.9, tau_r, dt, 801), dt, 4 * dt, 80.0);
     ASSERT_TRUE(p.found) << tau_r;
     EXPECT_GT(p.weight / a, low) << tau_r;

@@ -97,7 +97,7 @@ TEST(CellRinging, ARecordsPeakIsSetBesideTheAffinePeriod) {
   // a record's own block is read as it is, where the fit made it; one read by the spectral area
   // alone (before 2026-12-25) is fitted again from the curve
   nlohmann::json with_block = result;
-  with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}, {"method", kRingingMethod}};
+  with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}, {"method_version", kRingingMethodVersion}};
   EXPECT_EQ(record_cell_ringing(with_block)["found"], false);
   with_block["cell_ringing"] = {{"found", false}, {"from", "psi.ringing"}};
   EXPECT_EQ(record_cell_ringing(with_block)["found"], true);

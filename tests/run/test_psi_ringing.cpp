@@ -30,7 +30,8 @@ Autocorrelation ringing_grains(double a, double tau, double period, double tau_r
   Autocorrelation ac(grains, 800, 16, 16);
   for (std::size_t s = 0; s < samples; ++s) {
     const double t = static_cast<double>(s) * dt;
-    for (std::size_t i = 0; i < grains; ++i) v[i] = std::sqrt(1.0 - a) * ou[i] + std::sqrt(2.0 * a) * std::cos(omega * t + phase[i]);
+    for (std::size_t i = 0; i < grains; ++i)
+      v[i] = std::sqrt(1.0 - a) * ou[i] + std::sqrt(2.0 * a) * std::cos(omega * t + phase[i]);
     ac.add(v);
     for (std::size_t i = 0; i < grains; ++i) {
       ou[i] = decay * ou[i] + std::sqrt(1.0 - decay * decay) * gaussian(rng);
@@ -70,7 +71,8 @@ TEST(PsiRinging, ItsErrorsMatchTheScatterBetweenSeeds) {
   double se_p = 0.0, se_w = 0.0;
   const int seeds = 10;
   for (int s = 0; s < seeds; ++s) {
-    const nlohmann::json r = psi_ringing(ringing_grains(0.4, 5.0, 10.9, 40.0, dt, 100 + static_cast<std::uint64_t>(s)), 0, dt);
+    const nlohmann::json r =
+        psi_ringing(ringing_grains(0.4, 5.0, 10.9, 40.0, dt, 100 + static_cast<std::uint64_t>(s)), 0, dt);
     ASSERT_TRUE(r["period_stderr"].is_number()) << s << ": " << r.dump();
     periods.push_back(r["period"].get<double>());
     weights.push_back(r["weight"].get<double>());
@@ -119,6 +121,10 @@ TEST(PsiRinging, AWeakRingIsSignificantAndANoisePeakIsNot) {
       const nlohmann::json r = psi_ringing(ringing_grains(0.0, 5.0, 10.9, 40.0, dt, seed, grains), 0, dt);
       if (!r.value("found", false)) continue;
       EXPECT_NE(r["significant"], true) << r.dump();
+      for (const auto& ring : r["peaks"]) {  // what the rules keep of the noise's candidates
+        EXPECT_GE(ring["weight"].get<double>(), kRingingPeakWeight);
+        EXPECT_GE(std::numbers::pi * ring["lifetime"].get<double>() / ring["period"].get<double>(), kMinRingQuality);
+      }
       noise_peaks += r["weight_stderr"].is_number();
     }
   EXPECT_GT(noise_peaks, 0);  // the rule was put to the test
@@ -139,26 +145,53 @@ TEST(PsiRinging, ARingOnASlowDecayIsFoundWithinItsErrors) {
   EXPECT_FALSE(r["window_short"].get<bool>());  // 104 t_i hold 4.7 lifetimes
 }
 
-TEST(PsiRinging, TwoRingsSideBySideAreReadTogetherWhereTheSpectralAreaIsNot) {
+TEST(PsiRinging, TwoRingsSideBySideAreReadAsOne) {
   // two rings of 0.07 at 10.4 and 9.7 t_i on psi's decays at (0.001, 1e-3): S has two maxima with a
-  // dip between, and the area read to the nearest minimum, as records before 2026-12-25 had it,
-  // closes at the dip
+  // dip between. The band to the nearest minimum, as records of 2026-12-24 read it, closed at the
+  // dip; the prominence does not
   const double dt = 0.2777;
   std::vector<double> psi(801);
   for (std::size_t k = 0; k < psi.size(); ++k) {
-    const double t = static_cast<double>(k) * dt;
+    const double t = static_cast<double>(k) * dt, w1 = 2.0 * std::numbers::pi / 10.4, w2 = 2.0 * std::numbers::pi / 9.7;
     psi[k] = 0.35 * std::exp(-t / 3.4) + 0.44 * std::exp(-t / 68.0) +
-             0.07 * std::exp(-t / 40.0) * (std::cos(2.0 * std::numbers::pi * t / 10.4) + std::cos(2.0 * std::numbers::pi * t / 9.7));
+             0.07 * std::exp(-t / 40.0) * (std::cos(w1 * t) + std::cos(w2 * t));
   }
-  const SpectralPeak area = strongest_oscillation(psi, dt, 4.0 * dt, 0.5 * dt * static_cast<double>(psi.size() - 1));
-  EXPECT_LT(area.weight, 0.6 * 0.14) << "the case no longer shows what the fit is for";
+  const double longest = dt * static_cast<double>(psi.size() - 1);
+  EXPECT_NEAR(strongest_oscillation(psi, dt, 4.0 * dt, 0.5 * longest).weight, 0.14, 0.1 * 0.14);  // measured 0.136
   const RingFit f = psi_rings(psi, dt);
   ASSERT_TRUE(f.converged);
-  ASSERT_FALSE(f.rings.empty());
-  double all = 0.0;
-  for (const Ring& r : f.rings) all += r.weight;
+  ASSERT_EQ(f.rings.size(), 1u);  // the second maximum is within two resolutions: one candidate
   // one ring for the pair reads their sum to within the beat's shortening of its envelope
   // (measured 0.164: +17%)
-  EXPECT_NEAR(all, 0.14, 0.2 * 0.14);
+  EXPECT_GT(f.rings.front().weight, 0.14);
+  EXPECT_LT(f.rings.front().weight, 1.3 * 0.14);
   EXPECT_NEAR(f.rings.front().period, 10.05, 0.4);  // between the two
+}
+
+TEST(PsiRinging, RingsTooWeakOrTooDampedAreDropped) {
+  const double dt = 0.2;
+  auto curve = [&](double weak, double damped_tau) {
+    std::vector<double> psi(801);
+    for (std::size_t k = 0; k < psi.size(); ++k) {
+      const double t = static_cast<double>(k) * dt;
+      psi[k] = 0.5 * std::exp(-t / 5.0) + 0.3 * std::exp(-t / 40.0) * std::cos(2.0 * std::numbers::pi * t / 10.9) +
+               weak * std::exp(-t / 30.0) * std::cos(2.0 * std::numbers::pi * t / 4.3) +
+               0.2 * std::exp(-t / damped_tau) * std::cos(2.0 * std::numbers::pi * t / 25.0);
+    }
+    return psi;
+  };
+  // a ring of 0.008 at 4.3 t_i: a candidate (its area is above 0.005), then below kRingingPeakWeight
+  RingFit f = psi_rings(curve(0.008, 25.0), dt);
+  ASSERT_TRUE(f.converged);
+  for (const Ring& r : f.rings) EXPECT_GE(r.weight, kRingingPeakWeight) << r.period;
+  EXPECT_NEAR(f.rings.front().weight, 0.3, 1e-3);
+  EXPECT_NEAR(f.rings.front().period, 10.9, 1e-2);
+  // the same ring of 0.015: kept
+  f = psi_rings(curve(0.015, 25.0), dt);
+  ASSERT_EQ(f.rings.size(), 3u);
+  // an oscillation at 25 t_i that dies in 5 t_i (Q = 0.63) makes no maximum of S: no candidate,
+  // no ring (from Q = 1.1, tau = 9 t_i, S has one and the fit keeps it)
+  f = psi_rings(curve(0.0, 5.0), dt);
+  ASSERT_EQ(f.rings.size(), 1u);
+  EXPECT_NEAR(f.rings.front().period, 10.9, 0.05);
 }

@@ -12,25 +12,28 @@
 // width, reading a ring of 0.14 as 0.02; the fit reads 0.13-0.16 by every window and decay tried.
 #include <array>
 #include <cstddef>
+#include <numbers>
 #include <vector>
 
 namespace grainflow {
 
 struct Ring {
   double weight = 0.0;    // A: the ring's part of c(0)
-  double sine = 0.0;      // B: its sine part (a damped oscillator's is A / (omega tau))
+  double sine = 0.0;      // B: its sine part (a damped oscillator's velocity correlation has -A / (omega tau))
   double period = 0.0;    // 2 pi / omega [the unit of dt]
   double lifetime = 0.0;  // tau [the unit of dt]
   // Q = pi tau / T: the periods over which its amplitude falls by e^-pi
-  double quality() const { return 3.141592653589793 * lifetime / period; }
+  double quality() const { return std::numbers::pi * lifetime / period; }
 };
 
 struct RingFit {
-  bool converged = false;                  // a finite minimum, every lifetime and period positive
-  std::vector<Ring> rings;                 // in the order of the guesses
-  std::array<double, 4> decay{};           // b_1, s_1, b_2, s_2
-  double rms = 0.0;                        // the residual's root mean square over the fitted lags
-  std::size_t lags = 0;                    // lags fitted, 0 .. lags - 1
+  // a minimum reached (Levenberg-Marquardt stopped by its tolerances, not its iteration cap), every
+  // parameter finite, every lifetime and period positive
+  bool converged = false;
+  std::vector<Ring> rings;        // in the order of the guesses
+  std::array<double, 4> decay{};  // b_1, s_1, b_2, s_2
+  double rms = 0.0;               // the residual's root mean square over the fitted lags
+  std::size_t lags = 0;           // lags fitted, 0 .. lags - 1
 };
 
 // the rings near the guesses (period and lifetime used; weights found by the fit), the decay
