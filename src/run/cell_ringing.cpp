@@ -34,12 +34,13 @@ nlohmann::json ring_from_curve(const nlohmann::json& psi) {
   const RingFit fit = std::isfinite(dt) && psi.contains("psi") ? psi_rings(curve(psi["psi"]), dt) : RingFit{};
   if (fit.rings.empty()) return {{"found", false}};
   const Ring& r = fit.rings.front();
-  const double fit_to = static_cast<double>(fit.lags - 1) * dt;
-  double all = 0.0;
-  for (const Ring& q : fit.rings) all += q.weight;
-  return {{"found", true},          {"period", r.period},     {"weight", r.weight},
-          {"lifetime", r.lifetime}, {"quality", r.quality()}, {"window_short", fit_to < 3.0 * r.lifetime},
-          {"weight_all_peaks", all}};
+  return {{"found", true},
+          {"period", r.period},
+          {"weight", r.weight},
+          {"lifetime", r.lifetime},
+          {"quality", r.quality()},
+          {"window_short", fit.window_short(dt)},
+          {"weight_all_peaks", fit.summed_weight()}};
 }
 
 // the record's own reading, where it is the fit's (older records read the spectrum's area)

@@ -77,12 +77,6 @@ double fit_window(const std::vector<Candidate>& rings, double longest) {
   return std::min(longest, kRingFitPeriods * period);
 }
 
-double summed_ring_weight(const RingFit& f) {
-  double sum = 0.0;
-  for (const Ring& r : f.rings) sum += r.weight;
-  return sum;
-}
-
 // a replicate's ring is the whole's where it stays within the whole ring's half width (1 / its
 // lifetime) of its frequency: a replicate's fit that swapped or merged rings is not a reading of it
 bool same_ring(const Ring& replicate, const Ring& whole) {
@@ -156,7 +150,7 @@ nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, 
     all_everywhere = all_everywhere && all_read;
     if (!strongest_everywhere) break;
     periods.push_back(again.rings.front().period), weights.push_back(again.rings.front().weight);
-    lifetimes.push_back(again.rings.front().lifetime), weights_all.push_back(summed_ring_weight(again));
+    lifetimes.push_back(again.rings.front().lifetime), weights_all.push_back(again.summed_weight());
   }
   // psi's groups overlap in time (an origin's lags reach 3 groups on), so the pseudo-values are
   // a correlated series: correlated_jackknife counts that, as for the diffusion's MSD
@@ -185,10 +179,10 @@ nlohmann::json psi_ringing(const Autocorrelation& psi, std::size_t first_group, 
   out["quality"] = strongest.quality();
   out["sine"] = strongest.sine;
   out["fit_to"] = fit_to;
-  out["window_short"] = fit_to < 3.0 * strongest.lifetime;
+  out["window_short"] = fit.window_short(dt);
   out["rms"] = fit.rms;
-  out["weight_all_peaks"] = summed_ring_weight(fit);
-  out["weight_all_peaks_stderr"] = stderr_of(errors_all, summed_ring_weight(fit), weights_all);
+  out["weight_all_peaks"] = fit.summed_weight();
+  out["weight_all_peaks_stderr"] = stderr_of(errors_all, fit.summed_weight(), weights_all);
   out["peaks"] = listed;
   return out;
 }

@@ -34,6 +34,18 @@ struct RingFit {
   std::array<double, 4> decay{};  // b_1, s_1, b_2, s_2
   double rms = 0.0;               // the residual's root mean square over the fitted lags
   std::size_t lags = 0;           // lags fitted, 0 .. lags - 1
+
+  // the rings' weights added: the share of c(0) they hold together
+  double summed_weight() const {
+    double sum = 0.0;
+    for (const Ring& r : rings) sum += r.weight;
+    return sum;
+  }
+  // the fit's window holds fewer than 3 of the first ring's lifetimes: its lifetime and the
+  // decay's then trade off
+  bool window_short(double dt) const {
+    return !rings.empty() && static_cast<double>(lags - 1) * dt < 3.0 * rings.front().lifetime;
+  }
 };
 
 // the rings near the guesses (period and lifetime used; weights found by the fit), the decay
