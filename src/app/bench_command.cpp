@@ -35,9 +35,10 @@ int bench_command(BenchFlags& b) {
   const auto warm = static_cast<long long>(b.warm_strain / (f.spec.inertial_number * sim->dt()));
   sim->run_steps(warm);
   // the run's own measurement, timed apart: it samples on its plan and does nothing in between
-  const std::unique_ptr<MeasurementSet> measurements = paper_measurements(
-      *sim,
-      plan_for(f.spec.inertial_number, f.spec.softness, sim->dt(), f.spec.samples_per_strain, f.spec.profile_bins));
+  MeasurementPlan plan =
+      plan_for(f.spec.inertial_number, f.spec.softness, sim->dt(), f.spec.samples_per_strain, f.spec.profile_bins);
+  plan.tiles = f.spec.tiles;
+  const std::unique_ptr<MeasurementSet> measurements = paper_measurements(*sim, plan);
   MeasurementSet& meas = *measurements;
   std::vector<double> rates;
   nlohmann::json phases = nlohmann::json::array();

@@ -72,9 +72,15 @@ void add_state_point_flags(CLI::App& cmd, RunFlags& f) {
                  "and 10^5 grains) or fire (FIRE's quench at n_c = 20; 17, 22 and 32 t_i at 10^4, 10^5 and 10^6: "
                  "docs/performance.md \"Large cells\")")
       ->capture_default_str();
-  cmd.add_option("--prepared-in", s.prepared_in,
-                 "reuse a packing saved by --prepared-out (same N, K, seed, contact law and skin: name --skin where the "
-                 "state point's default would differ)");
+  cmd.add_option("--tiles", s.tiles,
+                 "> 1: prepare N / tiles^2 grains and repeat that packing tiles x tiles times, a preparation of the "
+                 "tile's cost at any N; the copies come apart within a strain unit of shear and the steady window "
+                 "starts after (docs/model.md section 11, \"Tiling\")")
+      ->capture_default_str();
+  cmd.add_option(
+      "--prepared-in", s.prepared_in,
+      "reuse a packing saved by --prepared-out (same N, K, seed, contact law and skin: name --skin where the "
+      "state point's default would differ)");
   cmd.add_option("--prepared-out", s.prepared_out, "save the packing at rest at P (JSON) for reuse");
   cmd.add_flag("--quiet", f.quiet, "no progress messages on stderr");
 }

@@ -38,6 +38,13 @@ const std::vector<double>& MeasurementSet::series(std::string_view name) const {
   throw std::out_of_range("no measurement part holds the series \"" + std::string(name) + "\"");
 }
 
+bool MeasurementSet::has_series(std::string_view name) const {
+  for (const auto& part : parts_)
+    for (const auto& [n, s] : part->series())
+      if (n == name) return true;
+  return false;
+}
+
 nlohmann::json MeasurementSet::report(std::size_t first) const {
   const SteadyWindow window{first, first < sample_step_.size() ? sample_step_[first] : steps_seen_, this};
   nlohmann::json out;

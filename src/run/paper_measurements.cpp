@@ -6,6 +6,7 @@
 #include "grainflow/run/persistence.hpp"
 #include "grainflow/run/profile_layers.hpp"
 #include "grainflow/run/stress_structure.hpp"
+#include "grainflow/run/tile_memory.hpp"
 #include "grainflow/run/transverse_diffusion.hpp"
 #include "grainflow/run/velocities_accelerations.hpp"
 #include "grainflow/run/velocity_field.hpp"
@@ -23,6 +24,7 @@ std::unique_ptr<MeasurementSet> paper_measurements(const Simulation& sim, const 
   // the cell-size measurements (issue 33): the field before the diffusion, which reads its vortex size
   set->add(std::make_unique<VelocityField>(sim, plan));
   set->add(std::make_unique<TransverseDiffusion>(sim, plan));
+  if (plan.tiles > 1) set->add(std::make_unique<TileMemory>(sim, plan));
   return set;
 }
 

@@ -42,7 +42,10 @@ nlohmann::json steady_state(const MeasurementSet& m, std::size_t cut) {
                                                : nlohmann::json(strain.back())},
           {"start_sample", cut},
           {"samples", strain.size() - cut},
-          {"criterion", "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"},
+          {"criterion", m.has_series(kTileSeries)
+                            ? "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four, and no "
+                              "earlier than the tiles' copies came apart (tile_memory)"
+                            : "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"},
           {"drift", drift_test(m, cut)}};
 }
 

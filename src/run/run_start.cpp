@@ -9,8 +9,10 @@ namespace grainflow {
 namespace {
 
 std::unique_ptr<MeasurementSet> measurements_for(const ShearRunSpec& spec, const Simulation& sim) {
-  return paper_measurements(
-      sim, plan_for(spec.inertial_number, spec.softness, sim.dt(), spec.samples_per_strain, spec.profile_bins));
+  MeasurementPlan plan =
+      plan_for(spec.inertial_number, spec.softness, sim.dt(), spec.samples_per_strain, spec.profile_bins);
+  plan.tiles = spec.tiles;
+  return paper_measurements(sim, plan);
 }
 
 }  // namespace

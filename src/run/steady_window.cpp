@@ -9,6 +9,13 @@ namespace grainflow {
 std::size_t steady_start(const SeriesLookup& all) {
   std::size_t cut = 0;
   for (const char* name : kSteadySeries) cut = std::max(cut, mser_truncation(all.series(name)));
+  // a tiled packing's copies must have come apart first (sim/tiled_packing.hpp): the window
+  // starts no earlier than their correlation's first sample below kTileApart
+  if (all.has_series(kTileSeries)) {
+    const std::vector<double>& c = all.series(kTileSeries);
+    const auto apart = std::find_if(c.begin(), c.end(), [](double v) { return v < kTileApart; });
+    if (apart != c.end()) cut = std::max(cut, static_cast<std::size_t>(apart - c.begin()));
+  }
   return cut;
 }
 

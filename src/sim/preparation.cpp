@@ -141,15 +141,14 @@ double free_spin_energy(const Simulation& sim) {
     if (p.fx[i] == 0.0 && p.fy[i] == 0.0 && p.torque[i] == 0.0) e += 0.5 * p.omega[i] * p.omega[i] / p.inv_inertia[i];
   return e;
 }
+}  // namespace
 
-// sqrt(<|F_i|^2>) over the grains, from the forces of the last step
-double rms_force(const Simulation& sim) {
+double rms_net_force(const Simulation& sim) {
   const Particles& p = sim.particles();
   double f2 = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
   return std::sqrt(f2 / static_cast<double>(p.size()));
 }
-}  // namespace
 
 CompressionReport compress_to_pressure(Simulation& sim, double max_time, const HealthLimits& limits,
                                        std::atomic<std::int64_t>* steps_done, PreparationMethod method) {
@@ -183,7 +182,7 @@ CompressionReport compress_to_pressure(Simulation& sim, double max_time, const H
     rep.sigma_yy_over_P = syy / static_cast<double>(window_steps) / target;
     rep.kinetic_energy_per_grain = sim.kinetic_energy() / static_cast<double>(sim.particles().size());
     rep.free_spin_energy_per_grain = free_spin_energy(sim) / static_cast<double>(sim.particles().size());
-    rep.rms_force_over_Pd = rms_force(sim) / target;  // d = 1
+    rep.rms_force_over_Pd = rms_net_force(sim) / target;  // d = 1
     rep.fire_stops = quench.resets();
     if (const HealthCheck h = check_health(sim, limits); !h.problem.empty()) throw SimulationError(h.problem);
     const bool at_rest = fire ? rep.rms_force_over_Pd < kFireForceTolerance

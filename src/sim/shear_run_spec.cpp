@@ -22,6 +22,28 @@ void require_range(const char* flag, double v, double lo, double hi, bool lo_ope
   }
 }
 
+// the tiling must cut N into tiles^2 equal tiles, each wide enough for the list's reach
+void validate_tiles(const ShearRunSpec& s) {
+  if (s.tiles < 1 || s.tiles > 1000)
+    throw InputError("--tiles", "must be in [1, 1000] (got " + std::to_string(s.tiles) + ")");
+  const auto k2 = static_cast<std::size_t>(s.tiles) * static_cast<std::size_t>(s.tiles);
+  ShearRunSpec tile;  // the tile's own cell: its N, with the run's sizes, aspect and skin
+  tile.n = s.n / k2;
+  tile.polydispersity = s.polydispersity;
+  tile.size_law = s.size_law;
+  tile.aspect = s.aspect;
+  tile.skin = s.skin;
+  const std::size_t least = smallest_grain_count(tile);
+  if (s.n % k2 != 0 || tile.n < least) {
+    std::string allowed;
+    for (std::size_t k = 1; k * k * least <= s.n && allowed.size() < 200; ++k)
+      if (s.n % (k * k) == 0) allowed += (allowed.empty() ? "" : ", ") + std::to_string(k);
+    throw InputError("--tiles", "must cut N = " + std::to_string(s.n) + " into tiles^2 equal tiles of at least " +
+                                    std::to_string(least) + " grains (the list's reach): " + allowed + " (got " +
+                                    std::to_string(s.tiles) + ")");
+  }
+}
+
 }  // namespace
 
 nlohmann::json packing_key(const ShearRunSpec& s) {
@@ -30,8 +52,8 @@ nlohmann::json packing_key(const ShearRunSpec& s) {
   for (const char* k :
        {"N", "K", "seed", "polydispersity", "size_sampling", "restitution", "friction", "kt_over_kn", "nc", "skin"})
     key[k] = all.at(k);
-  for (const char* k :
-       {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping", "rolling_friction", "preparation"})
+  for (const char* k : {"aspect", "grain_body", "size_law", "damping", "dashpot", "tangential_damping",
+                        "rolling_friction", "preparation", "tiles"})
     if (all.contains(k)) key[k] = all.at(k);
   return key;
 }
@@ -101,6 +123,7 @@ void ShearRunSpec::validate() const {
                   smallest_grain_count(*this), polydispersity, skin, n, kDensestFraction);
     throw InputError("--N", msg);
   }
+  if (tiles != 1) validate_tiles(*this);
   require_range("strain", strain, 0.0, 1e7, true, "strain units");
   if (threads < 1 || threads > 1024)
     throw InputError("--threads", "must be in [1, 1024] (got " + std::to_string(threads) + ")");
@@ -224,6 +247,7 @@ nlohmann::json run_parameters(const ShearRunSpec& s) {
   if (s.rolling_friction > 0.0) j["rolling_friction"] = s.rolling_friction;
   // issue 32's preparation, likewise: a record without the key was prepared by compression
   if (s.preparation != PreparationMethod::Compression) j["preparation"] = to_string(s.preparation);
+  if (s.tiles != 1) j["tiles"] = s.tiles;
   return j;
 }
 

@@ -13,6 +13,7 @@ RunCostPrediction predict_run_cost(const ShearRunSpec& spec) {
   c.preparation = to_string(spec.preparation);
   c.shear_steps = predicted_shear_steps(spec);
   c.n = static_cast<double>(spec.n);
+  c.preparation_n = static_cast<double>(spec.preparation_grains());
   c.runs = std::max(1, spec.replicas);
   return c;
 }
@@ -37,7 +38,7 @@ std::string RunWatch::prediction() const {
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "predicted %.3g particle-steps of preparation (%.0f %s steps) and %.3g of shear (%.0f steps)",
-                cost_.n * cost_.preparation_steps, cost_.preparation_steps, cost_.preparation,
+                cost_.preparation_n * cost_.preparation_steps, cost_.preparation_steps, cost_.preparation,
                 cost_.n * cost_.shear_steps, cost_.shear_steps);
   std::string s = buf;
   if (cost_.runs > 1) s += ", for each of " + std::to_string(cost_.runs) + " replicas";
@@ -45,26 +46,29 @@ std::string RunWatch::prediction() const {
 }
 
 double RunWatch::done_particle_steps() const {
-  const double per_run = cost_.preparation_steps + cost_.shear_steps;
-  const double now = static_cast<double>(counters_.preparation_steps.load(std::memory_order_relaxed) +
-                                         counters_.shear_steps.load(std::memory_order_relaxed));
-  return cost_.n * (counters_.runs_done.load(std::memory_order_relaxed) * per_run + now);
+  const double per_run = cost_.particle_steps_of(cost_.preparation_steps, cost_.shear_steps);
+  const double now =
+      cost_.particle_steps_of(static_cast<double>(counters_.preparation_steps.load(std::memory_order_relaxed)),
+                              static_cast<double>(counters_.shear_steps.load(std::memory_order_relaxed)));
+  return counters_.runs_done.load(std::memory_order_relaxed) * per_run + now;
 }
 
 double RunWatch::left_particle_steps() const {
   const int runs_done = counters_.runs_done.load(std::memory_order_relaxed);
-  const double per_run = cost_.preparation_steps + cost_.shear_steps;
+  const double per_run = cost_.particle_steps_of(cost_.preparation_steps, cost_.shear_steps);
   const double later_runs = std::max(0, cost_.runs - runs_done - 1) * per_run;
   if (runs_done >= cost_.runs) return 0.0;
   const auto shear_max = counters_.shear_steps_max.load(std::memory_order_relaxed);
   double this_run;
   if (shear_max == 0)  // preparing: the rest of the predicted compression, then the shear
-    this_run = std::max(0.0, cost_.preparation_steps -
-                                 static_cast<double>(counters_.preparation_steps.load(std::memory_order_relaxed))) +
-               cost_.shear_steps;
+    this_run = cost_.particle_steps_of(
+        std::max(0.0, cost_.preparation_steps -
+                          static_cast<double>(counters_.preparation_steps.load(std::memory_order_relaxed))),
+        cost_.shear_steps);
   else
-    this_run = static_cast<double>(shear_max - counters_.shear_steps.load(std::memory_order_relaxed));
-  return cost_.n * (this_run + later_runs);
+    this_run = cost_.particle_steps_of(
+        0.0, static_cast<double>(shear_max - counters_.shear_steps.load(std::memory_order_relaxed)));
+  return this_run + later_runs;
 }
 
 double RunWatch::rate_now(Clock::time_point now) {
@@ -118,15 +122,16 @@ std::optional<std::string> RunWatch::phase_rate(Clock::time_point now) {
   const double dt = std::chrono::duration<double>(now - *mark.t).count();
   if (dt < kPhaseWindow * first_steps_s_ || steps <= mark.steps) return std::nullopt;
   mark.reported = true;
-  const double rate = cost_.n * (steps - mark.steps) / dt;
+  const double grains = shearing ? cost_.n : cost_.preparation_n;
+  const double rate = grains * (steps - mark.steps) / dt;
   char buf[240];
   if (shearing) {
     std::snprintf(buf, sizeof buf,
-                  "shear: %.3g particle-steps/s over %.1f s after its first: predicted shear time %s (%s for the rest)", rate,
-                  dt, human_duration(cost_.n * shear_max / rate).c_str(),
+                  "shear: %.3g particle-steps/s over %.1f s after its first: predicted shear time %s (%s for the rest)",
+                  rate, dt, human_duration(cost_.n * shear_max / rate).c_str(),
                   human_duration(cost_.n * std::max(0.0, shear_max - steps) / rate).c_str());
   } else {
-    const double rest = cost_.n * std::max(0.0, cost_.preparation_steps - steps) / rate;
+    const double rest = grains * std::max(0.0, cost_.preparation_steps - steps) / rate;
     const double so_far = std::chrono::duration<double>(now - t_start_).count();
     std::snprintf(buf, sizeof buf,
                   "preparation: %.3g particle-steps/s once packed: predicted preparation time %s (%s for the rest)",

@@ -41,6 +41,7 @@ const std::set<std::string> kRunKeys = {"N",
                                         "tangential_damping",
                                         "rolling_friction",
                                         "preparation",
+                                        "tiles",
                                         "max_overlap",
                                         "comment"};
 
@@ -108,6 +109,13 @@ void read_run(const nlohmann::json& run, const std::string& prefix, const std::s
       throw InputError(prefix + "preparation", "must be \"compression\" or \"fire\" in " + source);
     base.preparation = preparation_method_from_string(run["preparation"].get<std::string>(), prefix + "preparation");
   }
+  if (run.contains("tiles")) {
+    const double t = number(run["tiles"], prefix + "tiles", source);
+    if (!(t >= 1 && t <= 1000 && t == std::floor(t)))
+      throw InputError(prefix + "tiles",
+                       "must be a whole number in [1, 1000] in " + source + " (got " + run["tiles"].dump() + ")");
+    base.tiles = static_cast<int>(t);
+  }
   if (run.contains("damping")) {
     const nlohmann::json& v = run["damping"];
     if (!v.is_string() || (v != "per-pair" && v != "single"))
@@ -144,6 +152,12 @@ nlohmann::json job_parameters(const ShearRunSpec& s) { return run_parameters(s);
 
 double predicted_preparation_steps(const ShearRunSpec& s) {
   if (!s.prepared_in.empty()) return 0.0;  // a saved packing is loaded, not made
+  if (s.tiles > 1) {  // the tile's preparation: the copies cost one pass over N (sim/tiled_packing.hpp)
+    ShearRunSpec tile = s;
+    tile.n = s.preparation_grains();
+    tile.tiles = 1;
+    return predicted_preparation_steps(tile);
+  }
   if (s.preparation == PreparationMethod::Fire) {
     // FIRE's time grows as log N and falls with K (docs/performance.md "Large cells", seed 1):
     // 13, 17, 22 and 32 t_i at N = 10^3 to 10^6 (K = 1e-3); 11, 17, 27 and 51 t_i at
@@ -168,7 +182,8 @@ double predicted_shear_steps(const ShearRunSpec& s) {
 }
 
 double predicted_particle_steps(const ShearRunSpec& s) {
-  return static_cast<double>(s.n) * (predicted_preparation_steps(s) + predicted_shear_steps(s));
+  return static_cast<double>(s.preparation_grains()) * predicted_preparation_steps(s) +
+         static_cast<double>(s.n) * predicted_shear_steps(s);
 }
 
 SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {

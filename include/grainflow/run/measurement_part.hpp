@@ -21,6 +21,8 @@ class SeriesLookup {
   virtual ~SeriesLookup() = default;
   // the series called `name`; throws std::out_of_range naming it if no part holds one
   virtual const std::vector<double>& series(std::string_view name) const = 0;
+  // whether a part holds the series `name` (one that only some runs measure)
+  virtual bool has_series(std::string_view name) const = 0;
 };
 
 // The samples a report covers: the steady window from force sample `first` to the end.

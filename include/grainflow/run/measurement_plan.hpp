@@ -17,6 +17,7 @@ struct MeasurementPlan {
   double acceleration_bin = 0.001;        // fine bin of a_y [d/t_i^2]
   std::size_t profile_bins = 10;
   double psi_window = 5.0;  // Psi = integral of psi over [0, c Psi]
+  int tiles = 1;            // the packing's tiling (sim/tiled_packing.hpp): > 1 adds the copies' memory
 };
 
 // The plan for a state point: psi resolved to 1/40 of the persistence time the paper's law

@@ -24,6 +24,7 @@ class MeasurementSet : public SeriesLookup {
   std::size_t samples() const { return sample_step_.size(); }
   std::int64_t steps_per_sample() const { return steps_per_sample_; }
   const std::vector<double>& series(std::string_view name) const override;
+  bool has_series(std::string_view name) const override;
   double wall_seconds() const { return wall_; }
   // each part's sampling time in this sitting [s], by name
   nlohmann::json wall_seconds_by_part() const;

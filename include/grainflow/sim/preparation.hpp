@@ -86,6 +86,9 @@ struct CompressionReport {
   bool converged = false;
 };
 
+// sqrt(<|F_i|^2>) over the grains [P d], from the net contact forces of the last evaluation
+double rms_net_force(const Simulation& sim);
+
 // Isotropic compression (x and y each held at P) until both normal stresses, averaged over a
 // window, are within 1% of P and the grains are at rest, or max_time passes:
 // - Compression: windows of 2 t_i; at rest when the kinetic energy per grain is < 1e-5 P d^2,

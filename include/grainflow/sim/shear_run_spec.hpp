@@ -48,6 +48,9 @@ struct ShearRunSpec {
   // the sheared state does not remember it (docs/performance.md "Large cells"); a record without
   // the key was prepared by Compression (run_parameters)
   PreparationMethod preparation = PreparationMethod::Fire;
+  // > 1: the packing is one of N / tiles^2 grains, prepared so and repeated tiles x tiles times
+  // (sim/tiled_packing.hpp); in the record's parameters and packing key only when > 1
+  int tiles = 1;
   bool single_damping = false;       // a variant (issue 21): every pair the dashpot of two mean grains
   bool unclipped_dashpot = false;    // a variant (issue 21): the normal dashpot may pull
   double tangential_damping = 0.0;   // a variant (issue 21): gamma_t / gamma_n, 0 for none
@@ -78,6 +81,10 @@ struct ShearRunSpec {
 
   // Throws InputError naming the flag and its allowed range.
   void validate() const;
+  // the grains the preparation moves: the tile's, N / tiles^2
+  std::size_t preparation_grains() const {
+    return n / (static_cast<std::size_t>(tiles) * static_cast<std::size_t>(tiles));
+  }
 };
 
 using Progress = std::function<void(const std::string&)>;

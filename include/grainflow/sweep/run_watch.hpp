@@ -15,12 +15,15 @@
 namespace grainflow {
 
 struct RunCostPrediction {
-  double preparation_steps = 0.0;           // preparation steps of one run, by `preparation`
-  const char* preparation = "";             // the preparation's method, to name its steps (set with them)
-  double shear_steps = 0.0;                 // shear steps of one run (at most, for a target-error run)
-  double n = 0.0;                           // grains
-  int runs = 1;                             // replicas
-  double particle_steps() const { return n * (preparation_steps + shear_steps) * runs; }
+  double preparation_steps = 0.0;  // preparation steps of one run, by `preparation`
+  const char* preparation = "";    // the preparation's method, to name its steps (set with them)
+  double shear_steps = 0.0;        // shear steps of one run (at most, for a target-error run)
+  double n = 0.0;                  // grains
+  double preparation_n = 0.0;      // grains the preparation moves (a tiled packing's tile)
+  int runs = 1;                    // replicas
+  // particle-steps of `prep` preparation steps and `shear` shear steps
+  double particle_steps_of(double prep, double shear) const { return preparation_n * prep + n * shear; }
+  double particle_steps() const { return particle_steps_of(preparation_steps, shear_steps) * runs; }
 };
 RunCostPrediction predict_run_cost(const ShearRunSpec& spec);
 
