@@ -57,6 +57,16 @@ std::string result_warning(const nlohmann::json& record) {
     w += ";";
   }
   if (!w.empty()) w += " the paper's laws assume steady, homogeneous shear (docs/model.md \"Homogeneity\")";
+  if (const nlohmann::json t = record.value("tile_memory", nlohmann::json::object());
+      t.contains("first_sample_apart") && t.at("first_sample_apart").is_null()) {
+    if (!w.empty()) w += "; ";
+    char buf[220];
+    std::snprintf(buf, sizeof buf,
+                  "the tiled packing's copies never came apart (their correlation stayed at or above %g): no steady "
+                  "window; run longer or with fewer tiles (docs/model.md section 11, \"Tiling\")",
+                  t.value("apart_threshold", 0.0));
+    w += buf;
+  }
   if (const std::string small = too_small_reason(record); !small.empty()) {
     if (!w.empty()) w += "; ";
     w += small + ": its observables are partly the cell's (docs/model.md section 16)";

@@ -14,7 +14,8 @@ std::size_t steady_start(const SeriesLookup& all) {
   if (all.has_series(kTileSeries)) {
     const std::vector<double>& c = all.series(kTileSeries);
     const auto apart = std::find_if(c.begin(), c.end(), [](double v) { return v < kTileApart; });
-    if (apart != c.end()) cut = std::max(cut, static_cast<std::size_t>(apart - c.begin()));
+    // copies that never came apart leave no steady window (result_warning says why)
+    cut = std::max(cut, static_cast<std::size_t>(apart - c.begin()));
   }
   return cut;
 }

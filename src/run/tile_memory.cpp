@@ -20,6 +20,12 @@ void TileMemory::report(const SteadyWindow& window, nlohmann::json& record) cons
   nlohmann::json& out = record["tile_memory"];
   out["tiles"] = tiles_;
   out["samples"] = correlation_.size();
+  // how long the copies moved alike: the first force sample below kTileApart, where the steady
+  // window may start (run/steady_window.hpp); null if they never came apart
+  const auto apart = std::find_if(correlation_.begin(), correlation_.end(), [](double c) { return c < kTileApart; });
+  out["apart_threshold"] = kTileApart;
+  out["first_sample_apart"] =
+      apart == correlation_.end() ? nlohmann::json(nullptr) : nlohmann::json(apart - correlation_.begin());
   if (window.first >= correlation_.size()) return;
   double largest = 0.0;
   for (std::size_t k = window.first; k < correlation_.size(); ++k)
@@ -28,12 +34,6 @@ void TileMemory::report(const SteadyWindow& window, nlohmann::json& record) cons
   out["largest_in_window"] = largest;
   // over the window, with the error of docs/error-bars.md: the copies' lasting likeness, if any
   out["window_mean"] = estimate(correlation_, window.first);
-  // how long the copies moved alike: the first force sample below kTileApart, where the steady
-  // window may start (run/steady_window.hpp); null if they never came apart
-  const auto apart = std::find_if(correlation_.begin(), correlation_.end(), [](double c) { return c < kTileApart; });
-  out["apart_threshold"] = kTileApart;
-  out["first_sample_apart"] =
-      apart == correlation_.end() ? nlohmann::json(nullptr) : nlohmann::json(apart - correlation_.begin());
 }
 
 NamedSeries TileMemory::series() const { return {{kTileSeries, &correlation_}}; }

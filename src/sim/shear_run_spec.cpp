@@ -202,8 +202,9 @@ double skin_for(const ShearRunSpec& s) {
   ShearRunSpec chosen = s;
   // (n / 20, not 0.05 n: that gives 0.30000000000000004 for n = 6, and the skin is in the key)
   chosen.skin = std::clamp(std::round(best / 0.05) / 20.0, 0.2, 0.5);
-  // a cell too small for the wider skin's reach keeps 0.2 (the smallest cells of the tests)
-  return smallest_grain_count(chosen) <= s.n ? chosen.skin : ShearRunSpec{}.skin;
+  // a cell (or a tiled packing's tile) too small for the wider skin's reach keeps 0.2 (the
+  // smallest cells of the tests)
+  return smallest_grain_count(chosen) <= s.preparation_grains() ? chosen.skin : ShearRunSpec{}.skin;
 }
 
 void validate_choosing_skin(ShearRunSpec& s) {

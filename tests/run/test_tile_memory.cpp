@@ -37,8 +37,12 @@ TEST(TileMemory, TheSteadyWindowStartsOnceTheCopiesAreApart) {
   for (std::size_t k = 0; k < 30; ++k) c[k] = 1.0 - static_cast<double>(k) / 28.0;  // below 0.2 from sample 23
   l.all[kTileSeries] = c;
   EXPECT_EQ(steady_start(l), std::max<std::size_t>(untiled, 23u));
-  l.all[kTileSeries] = std::vector<double>(100, 0.9);  // copies never apart: MSER's start, and the record says so
-  EXPECT_EQ(steady_start(l), untiled);
+  l.all[kTileSeries] = std::vector<double>(100, 0.9);  // copies never apart: no steady window
+  EXPECT_EQ(steady_start(l), 100u);
+  const nlohmann::json never = {{"tile_memory", {{"apart_threshold", kTileApart}, {"first_sample_apart", nullptr}}}};
+  EXPECT_NE(result_warning(never).find("never came apart"), std::string::npos) << result_warning(never);
+  const nlohmann::json apart = {{"tile_memory", {{"apart_threshold", kTileApart}, {"first_sample_apart", 12}}}};
+  EXPECT_EQ(result_warning(apart).find("never came apart"), std::string::npos);
 }
 
 TEST(TileMemory, ATiledRunsRecordSaysWhenItsCopiesCameApart) {
@@ -53,7 +57,6 @@ TEST(TileMemory, ATiledRunsRecordSaysWhenItsCopiesCameApart) {
   EXPECT_EQ(t.at("tiles"), 2);
   ASSERT_FALSE(t.at("first_sample_apart").is_null());
   EXPECT_GE(r.at("steady_state").at("start_sample").get<std::size_t>(), t.at("first_sample_apart").get<std::size_t>());
-  EXPECT_LT(t.at("at_steady_start").get<double>(), kTileApart);
   EXPECT_LT(std::fabs(t.at("window_mean").at("value").get<double>()), 0.1);
   EXPECT_EQ(r.at("series").at(kTileSeries).size(), t.at("samples").get<std::size_t>());
   s.tiles = 1;

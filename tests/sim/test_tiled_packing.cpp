@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/sim/preparation.hpp"
@@ -21,10 +22,11 @@ SimParams fire_params() {
 }
 
 // a packing of n grains brought to rest at P by FIRE, as a saved state
-SavedState packed_tile(std::size_t n, std::uint64_t seed) {
+SavedState packed_tile(std::size_t n, std::uint64_t seed, double aspect = 1.0) {
   PackingSpec spec;
   spec.n = n;
   spec.seed = seed;
+  spec.aspect = aspect;
   spec.initial_fraction = kFireInitialFraction;
   RandomGas gas = random_gas(spec, 1.0);
   Simulation sim(fire_params(), std::move(gas.grains), gas.box);
@@ -49,6 +51,14 @@ std::size_t springs_held(const Simulation& sim) {
 
 TEST(TiledPacking, CopiesOfAPackingAtRestAreAtRestAtPAtOnce) {
   const SavedState tile = packed_tile(400, 3);
+  {  // a cell twice as wide as high: the seams in x and in y are not interchangeable
+    const SavedState wide = packed_tile(400, 3, 2.0);
+    const auto one = simulation_of(wide);
+    const auto big = simulation_of(tiled_state(wide, 2, 0.0, 3));
+    EXPECT_DOUBLE_EQ(big->box().lx() / big->box().ly(), wide.box.lx() / wide.box.ly());
+    EXPECT_EQ(springs_held(*big), 4u * springs_held(*one));
+    EXPECT_NEAR(rms_net_force(*big), rms_net_force(*one), 1e-9);
+  }
   const auto one = simulation_of(tile);
   const int k = 3;
   const SavedState tiled = tiled_state(tile, k, 0.0, 3);
@@ -75,12 +85,30 @@ TEST(TiledPacking, TheJitterLeavesThePackingAtRestAndTheCopiesApart) {
   EXPECT_LT(rms_net_force(*big), kFireForceTolerance);
   EXPECT_NEAR(rms_net_force(*big), rms_net_force(*one), 1e-3);
   EXPECT_NEAR(big->stress().yy, one->stress().yy, 1e-4);
-  // every copy displaced independently: no two copies of a grain at the same place in their tiles
+  // every copy displaced from the tile by at most the jitter, and each differently (grains found by id:
+  // the simulation sorts them into other slots)
   const Particles& p = big->particles();
-  std::size_t same = 0;
-  for (std::size_t s = 0; s < 400; ++s)
-    same += std::fabs(std::fmod(p.x[s + 400] - p.x[s] + 1e3 * tile.box.lx(), tile.box.lx())) < 1e-15;
-  EXPECT_EQ(same, 0u);
+  std::vector<std::size_t> slot(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) slot[p.id[k]] = k;
+  const Particles& g = tile.grains;
+  std::size_t moved = 0, alike = 0;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    const std::uint32_t id = g.id[k];
+    for (std::size_t t = 0; t < 4; ++t) {
+      const std::size_t s = slot[t * 400 + id];
+      ASSERT_TRUE(big->box().contains(p.x[s], p.y[s]));
+      // the displacement from the tile's grain, minimum-imaged in the tiled cell
+      const ImageDisplacement d =
+          big->box().minimum_image(p.x[s] - g.x[k] - static_cast<double>(t % 2) * tile.box.lx(),
+                                   p.y[s] - g.y[k] - static_cast<double>(t / 2) * tile.box.ly());
+      EXPECT_LE(std::fabs(d.dx), kTileJitter * (1.0 + 1e-6) + 1e-12);
+      EXPECT_LE(std::fabs(d.dy), kTileJitter * (1.0 + 1e-6) + 1e-12);
+      moved += std::hypot(d.dx, d.dy) > 1e-10;
+    }
+    alike += p.x[slot[id]] - g.x[k] == p.x[slot[400 + id]] - g.x[k] - tile.box.lx();
+  }
+  EXPECT_GT(moved, 4u * 400u * 95u / 100u);  // by more than rounding, nearly all
+  EXPECT_LT(alike, 4u);
   EXPECT_THROW(tiled_state(tile, 0, 0.0, 1), InputError);
 }
 

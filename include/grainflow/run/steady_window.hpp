@@ -19,7 +19,8 @@ inline constexpr const char* kTileSeries = "tile_copy_correlation";
 inline constexpr double kTileApart = 0.2;
 
 // the first steady force sample: the latest MSER truncation of the four series (White 1997),
-// and in a tiled run no earlier than the copies' correlation first falls below kTileApart
+// and in a tiled run no earlier than the copies' correlation first falls below kTileApart (if it
+// never does, past the last sample: the run has no steady window)
 std::size_t steady_start(const SeriesLookup& all);
 
 // the halves of the window from `first` compared, for each of the four series, and whether
