@@ -42,10 +42,9 @@ nlohmann::json steady_state(const MeasurementSet& m, std::size_t cut) {
                                                : nlohmann::json(strain.back())},
           {"start_sample", cut},
           {"samples", strain.size() - cut},
-          {"criterion", m.has_series(kTileSeries)
-                            ? "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four, and no "
-                              "earlier than the tiles' copies came apart (tile_memory)"
-                            : "MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four"},
+          {"criterion",
+           std::string("MSER on sigma_yy/P, phi, F and dv_over_gd (White 1997); the latest of the four") +
+               (m.has_series(kTileSeries) ? ", and no earlier than the tiles' copies came apart (tile_memory)" : "")},
           {"drift", drift_test(m, cut)}};
 }
 

@@ -83,7 +83,6 @@ std::unique_ptr<Simulation> tiled_packing(const ShearRunSpec& spec, const SimPar
   tile_spec.tiles = 1;
   nlohmann::json tile_json;
   const std::unique_ptr<Simulation> tile = made_packing(tile_spec, params, tile_json, say);
-  tile->set_shear_rate(0.0);
   SavedState tiled =
       tiled_state(state_from_json(state_to_json(*tile, {}), "the tile"), spec.tiles, kTileJitter, spec.seed);
   auto sim = std::make_unique<Simulation>(params, std::move(tiled.grains), tiled.box);

@@ -12,12 +12,15 @@ std::size_t steady_start(const SeriesLookup& all) {
   // a tiled packing's copies must have come apart first (sim/tiled_packing.hpp): the window
   // starts no earlier than their correlation's first sample below kTileApart
   if (all.has_series(kTileSeries)) {
-    const std::vector<double>& c = all.series(kTileSeries);
-    const auto apart = std::find_if(c.begin(), c.end(), [](double v) { return v < kTileApart; });
     // copies that never came apart leave no steady window (result_warning says why)
-    cut = std::max(cut, static_cast<std::size_t>(apart - c.begin()));
+    cut = std::max(cut, first_sample_apart(all.series(kTileSeries)));
   }
   return cut;
+}
+
+std::size_t first_sample_apart(const std::vector<double>& c) {
+  return static_cast<std::size_t>(std::find_if(c.begin(), c.end(), [](double v) { return v < kTileApart; }) -
+                                  c.begin());
 }
 
 nlohmann::json drift_test(const SeriesLookup& all, std::size_t first) {

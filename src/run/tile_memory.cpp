@@ -22,10 +22,9 @@ void TileMemory::report(const SteadyWindow& window, nlohmann::json& record) cons
   out["samples"] = correlation_.size();
   // how long the copies moved alike: the first force sample below kTileApart, where the steady
   // window may start (run/steady_window.hpp); null if they never came apart
-  const auto apart = std::find_if(correlation_.begin(), correlation_.end(), [](double c) { return c < kTileApart; });
+  const std::size_t apart = first_sample_apart(correlation_);
   out["apart_threshold"] = kTileApart;
-  out["first_sample_apart"] =
-      apart == correlation_.end() ? nlohmann::json(nullptr) : nlohmann::json(apart - correlation_.begin());
+  out["first_sample_apart"] = apart == correlation_.size() ? nlohmann::json(nullptr) : nlohmann::json(apart);
   if (window.first >= correlation_.size()) return;
   double largest = 0.0;
   for (std::size_t k = window.first; k < correlation_.size(); ++k)

@@ -43,11 +43,10 @@ nlohmann::json run_job(const SweepJob& job, int threads, const std::string& chec
   const auto t0 = std::chrono::steady_clock::now();
   try {
     nlohmann::json result = run_shear(spec);
-    const double n = static_cast<double>(spec.n), prep_n = static_cast<double>(spec.preparation_grains());
-    const double prep_steps = result["preparation"].value("steps", 0.0);
     // a tiled packing's preparation moved the tile's grains only
-    rec["cost"]["measured_particle_steps"] = prep_n == n ? n * (result["steps"].get<double>() + prep_steps)
-                                                         : prep_n * prep_steps + n * result["steps"].get<double>();
+    rec["cost"]["measured_particle_steps"] =
+        particle_steps(static_cast<double>(spec.n), static_cast<double>(spec.preparation_grains()),
+                       result["preparation"].value("steps", 0.0), result["steps"].get<double>());
     rec["status"] = "completed";
     // the entry holds its parameters once, at its top (they are the run record's own)
     result.erase("parameters");

@@ -182,10 +182,8 @@ double predicted_shear_steps(const ShearRunSpec& s) {
 }
 
 double predicted_particle_steps(const ShearRunSpec& s) {
-  const double n = static_cast<double>(s.n), prep_n = static_cast<double>(s.preparation_grains());
-  // (an untiled run's in the form of the records before tiling, to the bit: shards balance on it)
-  return prep_n == n ? n * (predicted_preparation_steps(s) + predicted_shear_steps(s))
-                     : prep_n * predicted_preparation_steps(s) + n * predicted_shear_steps(s);
+  return particle_steps(static_cast<double>(s.n), static_cast<double>(s.preparation_grains()),
+                        predicted_preparation_steps(s), predicted_shear_steps(s));
 }
 
 SweepSpec parse_sweep(const nlohmann::json& j, const std::string& source) {

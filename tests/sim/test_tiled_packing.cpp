@@ -115,8 +115,9 @@ TEST(TiledPacking, TheJitterLeavesThePackingAtRestAndTheCopiesApart) {
 // The copies' memory of each other is the flow's chaos amplifying the jitter: it lasts tens of
 // t_i, less than a strain unit at I <= 0.1 (2000 grains, the correlation sampled every 0.5 t_i:
 // at I = 0.1 first below 0.5 after 6 t_i and within +-0.05 from 10 t_i; at I = 0.01 below 0.5
-// after 10 t_i, then 0.15-0.2 to 40 t_i and 0.05 at 50-60 t_i; at I = 0.001 0.04 at the first
-// sample, 50 t_i). Rounding alone, without the jitter, takes 13 t_i at I = 0.1.
+// after 10 t_i, then 0.15-0.2 to 40 t_i and 0.05 at 50-60 t_i). Measured once with this test
+// changed, not kept (46 s): at I = 0.001 0.04 at the first sample, 50 t_i; rounding alone,
+// without the jitter, 13 t_i at I = 0.1.
 TEST(TiledPacking, ShearedCopiesForgetEachOtherWithinAStrainUnit) {
   const SavedState tile = packed_tile(500, 7);
   for (const double gd : {0.1, 0.01}) {
@@ -139,6 +140,9 @@ TEST(TiledPacking, ShearedCopiesForgetEachOtherWithinAStrainUnit) {
         ++late;
       }
     }
+    // the figures docs/model.md quotes
+    std::printf("I = %g: copies' correlation first below 0.5 after %g t_i, mean %.3f after %g t_i\n", gd, first_apart,
+                late_sum / late, late_from);
     EXPECT_GT(first_apart, 0.0) << "I = " << gd;
     EXPECT_LT(first_apart, gd > 0.05 ? 10.0 : 15.0) << "I = " << gd;
     EXPECT_LT(std::fabs(late_sum / late), late_bound) << "I = " << gd << ": still alike after " << late_from << " t_i";

@@ -3,6 +3,7 @@
 // measurement parts' series by name, apart from the parts themselves.
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "grainflow/run/measurement_part.hpp"
 
@@ -17,6 +18,8 @@ inline constexpr const char* kSteadySeries[] = {"sigma_yy_over_P", "phi", "F", "
 // that rings share its wave, which this reads too, so it is not held lower
 inline constexpr const char* kTileSeries = "tile_copy_correlation";
 inline constexpr double kTileApart = 0.2;
+// the first sample of the copies' correlation `c` below kTileApart (c.size() if none)
+std::size_t first_sample_apart(const std::vector<double>& c);
 
 // the first steady force sample: the latest MSER truncation of the four series (White 1997),
 // and in a tiled run no earlier than the copies' correlation first falls below kTileApart (if it

@@ -87,6 +87,13 @@ struct ShearRunSpec {
   }
 };
 
+// Particle-steps of a run of n grains whose preparation moved prep_n of them (a tiled packing's
+// tile): an untiled run's in the form of the records before tiling, to the bit (shards balance
+// on it)
+inline double particle_steps(double n, double prep_n, double prep_steps, double shear_steps) {
+  return prep_n == n ? n * (prep_steps + shear_steps) : prep_n * prep_steps + n * shear_steps;
+}
+
 using Progress = std::function<void(const std::string&)>;
 
 // A run stopped by its wall limit after writing its checkpoint: run it again to continue.

@@ -22,7 +22,9 @@ struct RunCostPrediction {
   double preparation_n = 0.0;      // grains the preparation moves (a tiled packing's tile)
   int runs = 1;                    // replicas
   // particle-steps of `prep` preparation steps and `shear` shear steps
-  double particle_steps_of(double prep, double shear) const { return preparation_n * prep + n * shear; }
+  double particle_steps_of(double prep, double shear) const {
+    return grainflow::particle_steps(n, preparation_n, prep, shear);
+  }
   double particle_steps() const { return particle_steps_of(preparation_steps, shear_steps) * runs; }
 };
 RunCostPrediction predict_run_cost(const ShearRunSpec& spec);
