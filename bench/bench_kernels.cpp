@@ -4,11 +4,13 @@
 // against LAMMPS, is `grainflow bench`, tools/bench_matrix.sh and tools/bench_vs_lammps.sh.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <vector>
 
 #include "grainflow/measure/autocorrelation.hpp"
+#include "grainflow/measure/velocity_field.hpp"
 #include "grainflow/run/shear_run.hpp"
 
 namespace {
@@ -64,6 +66,53 @@ void BM_PsiSample(benchmark::State& state) {
       50.0 * static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PsiSample)->Args({10000, 1})->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMicrosecond);
+
+// One velocity-field sample (issue 33's measurement, at every force sample), in its two parts:
+// the correlations C_yy(x), C_xx(y) on the extended grid, and the energy shells of the
+// sheared-frame grid, on grains spread over a Lees-Edwards cell of solid fraction 0.8 with
+// cells of about 2 d (field_cells), as the run's part sizes them. Arguments: grains, threads.
+struct FieldBench {
+  std::vector<double> x, y, ux, uy;
+  grainflow::FieldSample f{};
+  std::size_t cells = 0;
+  explicit FieldBench(std::size_t n) : x(n), y(n), ux(n), uy(n) {
+    const double l = std::sqrt(static_cast<double>(n) * 0.785 / 0.8);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = l * static_cast<double>((i * 7919) % 100003) / 100003.0;
+      y[i] = l * static_cast<double>((i * 104729) % 99991) / 99991.0;
+      ux[i] = static_cast<double>((i * 31) % 1000) * 1e-3 - 0.5;
+      uy[i] = static_cast<double>((i * 37) % 1000) * 1e-3 - 0.5;
+    }
+    f = {x.data(), y.data(), ux.data(), uy.data(), n, l, l, 0.3 * l};
+    cells = grainflow::field_cells(l);
+  }
+};
+
+void BM_FieldCorrelations(benchmark::State& state) {
+  const FieldBench b(static_cast<std::size_t>(state.range(0)));
+  grainflow::FieldScratch scratch;  // as the run's part keeps it
+  for (auto _ : state) {
+    auto c = grainflow::field_correlations(b.f, b.cells, b.cells, static_cast<int>(state.range(1)), scratch);
+    benchmark::DoNotOptimize(c.cyy_x.data());
+  }
+  state.counters["cells"] = static_cast<double>(b.cells * b.cells);
+}
+BENCHMARK(BM_FieldCorrelations)
+    ->Args({10000, 1})
+    ->Args({100000, 1})
+    ->Args({1000000, 1})
+    ->Args({1000000, 2})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_FieldSpectrum(benchmark::State& state) {
+  const FieldBench b(static_cast<std::size_t>(state.range(0)));
+  grainflow::FieldScratch scratch;  // as the run's part keeps it
+  for (auto _ : state) {
+    auto e = grainflow::energy_shells(b.f, b.cells, b.cells, 2 * b.cells, scratch);
+    benchmark::DoNotOptimize(e.data());
+  }
+}
+BENCHMARK(BM_FieldSpectrum)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 
 // Peak: 16 independent chains of 8-wide FMAs, so that latency never stalls the FMA pipes.
 void BM_PeakFma(benchmark::State& state) {

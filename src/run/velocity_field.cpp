@@ -54,10 +54,10 @@ void VelocityField::sample(const Simulation& sim) {
     groups_.back().first_step = steps_seen_;
   }
   Group& g = groups_.back();
-  const FieldCorrelations c = field_correlations(f, nx_, ny_, measurement_threads(sim));
+  const FieldCorrelations c = field_correlations(f, nx_, ny_, measurement_threads(sim), scratch_);
   add_to(g.cyy_x, c.cyy_x), add_to(g.cyy_x_count, c.cyy_x_count);
   add_to(g.cxx_y, c.cxx_y), add_to(g.cxx_y_count, c.cxx_y_count);
-  add_to(g.energy, energy_shells(f, nx_, ny_, shells_));
+  add_to(g.energy, energy_shells(f, nx_, ny_, shells_, scratch_));
   ++g.samples;
 }
 

@@ -118,6 +118,80 @@ TEST(VelocityField, LagsAcrossTheShiftedBoundaryMeetTheImageAsTheMinimumImageDoe
   }
 }
 
+// The correlations by their definition, written plainly: cloud-in-cell means on the cell and
+// both of its image rows in full (every grain deposited three times), and every product of a
+// cell of the cell's own rows with its partner at each lag, wrapped in x by %. The engine keeps
+// only the image rows a lag reads, and runs each cell's lags as one contiguous loop.
+FieldCorrelations correlations_by_definition(const Points& p, double lx, double ly, double shift, std::size_t nx,
+                                             std::size_t ny) {
+  const std::size_t rows = 2 * ny + 2;
+  const double hx = lx / static_cast<double>(nx), hy = ly / static_cast<double>(ny);
+  std::vector<double> w(nx * rows), ux(nx * rows), uy(nx * rows);
+  const auto wrap = [](long i, long n) { return ((i % n) + n) % n; };
+  for (std::size_t g = 0; g < p.x.size(); ++g)
+    for (int k = -1; k <= 1; ++k) {
+      const double gx = (p.x[g] + k * shift) / hx, gy = (p.y[g] + k * ly) / hy + 1.0;
+      const double fx = std::floor(gx - 0.5), fy = std::floor(gy - 0.5);
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const long j = static_cast<long>(fy) + b;
+          if (j < 0 || j >= static_cast<long>(rows)) continue;
+          const auto c = static_cast<std::size_t>(j) * nx +
+                         static_cast<std::size_t>(wrap(static_cast<long>(fx) + a, static_cast<long>(nx)));
+          const double wt = (a ? gx - 0.5 - fx : 1.0 - (gx - 0.5 - fx)) * (b ? gy - 0.5 - fy : 1.0 - (gy - 0.5 - fy));
+          w[c] += wt, ux[c] += wt * p.ux[g], uy[c] += wt * p.uy[g];
+        }
+    }
+  for (std::size_t c = 0; c < w.size(); ++c)
+    if (w[c] > 0.0) ux[c] /= w[c], uy[c] /= w[c];
+  FieldCorrelations r;
+  r.cyy_x.assign(nx / 2 + 1, 0.0), r.cyy_x_count.assign(nx / 2 + 1, 0.0);
+  r.cxx_y.assign(ny / 2 + 1, 0.0), r.cxx_y_count.assign(ny / 2 + 1, 0.0);
+  for (std::size_t j = 1; j <= ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t a = j * nx + i;
+      if (w[a] <= 0.0) continue;
+      for (std::size_t l = 0; l <= nx / 2; ++l) {
+        const std::size_t b = j * nx + (i + l) % nx;
+        if (w[b] > 0.0) r.cyy_x[l] += uy[a] * uy[b], r.cyy_x_count[l] += 1.0;
+      }
+      for (std::size_t l = 0; l <= ny / 2; ++l) {
+        const std::size_t b = (j + l) * nx + i;
+        if (w[b] > 0.0) r.cxx_y[l] += ux[a] * ux[b], r.cxx_y_count[l] += 1.0;
+      }
+    }
+  return r;
+}
+
+TEST(VelocityField, TheCorrelationsAreTheirDefinitionsSums) {
+  // Gaussian vortices across a shifted boundary, on an odd grid; dense (every cell holds grains)
+  // and sparse (many cells empty, so the counts differ by lag), on 1 and 3 threads
+  std::mt19937_64 rng(17);
+  const double lx = 51.0, ly = 37.0;
+  for (const double shift : {0.0, 0.37 * lx, 0.93 * lx})
+    for (const std::size_t n : {std::size_t{6000}, std::size_t{150}}) {
+      const Points p = vortex_field(rng, n, lx, ly, shift, 3.0, 20);
+      const std::size_t nx = field_cells(lx), ny = field_cells(ly);
+      const FieldCorrelations want = correlations_by_definition(p, lx, ly, shift, nx, ny);
+      for (const int threads : {1, 3}) {
+        const FieldCorrelations got = field_correlations(
+            {p.x.data(), p.y.data(), p.ux.data(), p.uy.data(), p.x.size(), lx, ly, shift}, nx, ny, threads);
+        const auto expect_same = [&](const std::vector<double>& g, const std::vector<double>& e, const char* what) {
+          ASSERT_EQ(g.size(), e.size()) << what;
+          for (std::size_t l = 0; l < e.size(); ++l)
+            EXPECT_NEAR(g[l], e[l], 1e-12 * std::abs(e[0])) << what << " lag " << l << " shift " << shift << " n " << n;
+        };
+        expect_same(got.cyy_x, want.cyy_x, "cyy_x");
+        expect_same(got.cxx_y, want.cxx_y, "cxx_y");
+        EXPECT_EQ(got.cyy_x_count, want.cyy_x_count) << "shift " << shift << " n " << n;
+        EXPECT_EQ(got.cxx_y_count, want.cxx_y_count) << "shift " << shift << " n " << n;
+        if (n == 150) {  // the sparse case has empty cells
+          EXPECT_LT(want.cxx_y_count.back(), want.cxx_y_count.front());
+        }
+      }
+    }
+}
+
 TEST(VelocityField, AModeOfTheCellLandsInItsShellAndTheSpectrumSumsToItsEnergy) {
   const double lx = 80.0, ly = 60.0, shift = 0.37 * lx;
   // the sheared-frame mode (n, m) = (1, 2) in u_y
@@ -149,5 +223,5 @@ TEST(VelocityField, TheLongWaveSlopeOfAPowerLawIsItsExponent) {
   std::vector<double> turned = {0.0, 1.0, 0.5, 1.0 / 3.0, 0.25, 2.0, 2.0};
   EXPECT_NEAR(long_wave_slope(turned), -1.0, 1e-12);
   EXPECT_TRUE(std::isnan(long_wave_slope({0.0, 1.0, 0.0, 0.3, 0.2})));  // an empty shell
-  EXPECT_TRUE(std::isnan(long_wave_slope({0.0, 1.0, 0.5})));             // too few shells
+  EXPECT_TRUE(std::isnan(long_wave_slope({0.0, 1.0, 0.5})));            // too few shells
 }

@@ -8,8 +8,11 @@
 //   coordinates (s, y), s = x - shift y / ly, so the modes exp(i 2 pi (n s / lx + m y / ly)) are
 //   exactly the cell's, with physical wave vector k = (2 pi n / lx, 2 pi m / ly - 2 pi n shift / (lx ly)).
 // The vortex size read from C_yy is our reading (docs/model.md section 16).
+#include <complex>
 #include <cstddef>
 #include <vector>
+
+#include "grainflow/core/parallel.hpp"
 
 namespace grainflow {
 
@@ -20,6 +23,17 @@ struct FieldSample {
   const double* uy;
   std::size_t n;
   double lx, ly, shift;
+};
+
+// The grids and transforms of a sample, kept by a caller that samples often: at 10^4 grains,
+// allocating and faulting in fresh pages for them was a third of a sample's time
+struct FieldScratch {
+  std::vector<double> w, ux, uy;             // the grid's weights and cell means
+  std::vector<double> uy_twice, held_twice;  // each row twice over, for lags in x
+  std::vector<double> ux_cols, held_cols;    // the grid by columns, for lags in y
+  ChunkSums sums;                            // the correlations' row chunks
+  std::vector<std::size_t> shell_of;         // each mode's shell of |k|
+  std::vector<std::complex<double>> modes, column, transformed;
 };
 
 // grid cells of about 2 d: max(8, round(l / 2)) along a side of length l [d]
@@ -37,6 +51,11 @@ FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::
 // (|U_x(k)|^2 + |U_y(k)|^2) / (nx ny)^2, of the sheared-frame grid's cell means; the sum over
 // every shell is the mean of U_x^2 + U_y^2 over the cells (Parseval)
 std::vector<double> energy_shells(const FieldSample& f, std::size_t nx, std::size_t ny, std::size_t shells);
+// the same with the caller's scratch
+FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny, int threads,
+                                     FieldScratch& scratch);
+std::vector<double> energy_shells(const FieldSample& f, std::size_t nx, std::size_t ny, std::size_t shells,
+                                  FieldScratch& scratch);
 
 // where a correlation curve c[0..] (lag j at j * h) first falls to zero (linear between the
 // lags), and where it is lowest below zero (the parabola through the lowest lag and its

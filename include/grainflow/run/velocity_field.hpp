@@ -4,6 +4,7 @@
 // spectrum E(k) on the cell's own wave vectors with the share in the longest wavelengths the
 // cell holds (measure/velocity_field.hpp; docs/model.md section 16). Sampled every 4th force
 // sample, kept per group of 8 samples for the delete-one-group jackknife.
+#include "grainflow/measure/velocity_field.hpp"
 #include "grainflow/run/measurement_part.hpp"
 #include "grainflow/run/measurement_plan.hpp"
 
@@ -42,6 +43,7 @@ class VelocityField : public LateStartingPart {
   std::int64_t steps_seen_ = 0;  // the measurement's step of the last sample
   std::vector<Group> groups_;
   std::vector<double> ux_, uy_;  // scratch
+  FieldScratch scratch_;
 };
 
 }  // namespace grainflow
