@@ -50,7 +50,7 @@ def label(params):
     return f"I={params['I']:g} K={params['K']:g} N={params['N']}{sizes}"
 
 
-def ratio_of(records, name):
+def ratio_of(records, name, min_seeds=3):
     vals, errs, flagged = [], [], 0
     for r in records:
         o = r["result"]["observables"].get(name, {})
@@ -60,7 +60,7 @@ def ratio_of(records, name):
         errs.append(o["stderr"])
         flagged += 0 if o.get("reliable", True) else 1
     m = len(vals)
-    if m < 3:
+    if m < min_seeds:
         return None
     mean = sum(vals) / m
     sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (m - 1))
@@ -214,7 +214,15 @@ def main():
     ap.add_argument("folder")
     ap.add_argument("--grainflow", default="build/grainflow")
     ap.add_argument("--markdown", help="also write the tables as markdown here")
+    ap.add_argument("--min-seeds", type=int, default=3,
+                    help="settings with fewer seeds are left out (2: a pair's ratio is its |z|, 1 degree of freedom)")
+    ap.add_argument("--observables", help="comma-separated, instead of the default list (e.g. issue 33's "
+                    "D_over_d2gd,long_wave_share)")
     a = ap.parse_args()
+    if a.min_seeds < 2:
+        sys.exit("error_calibration.py: --min-seeds must be at least 2 (a scatter needs two seeds)")
+    if a.observables:
+        OBSERVABLES[:] = a.observables.split(",")
     lines = []
 
     def say(s=""):
@@ -244,7 +252,7 @@ def main():
             params = json.loads(key)
             row = {"setting": f"{label(params)} strain={params['strain']:g}", "seeds": len(recs), "ratios": {}}
             for o in OBSERVABLES:
-                r = ratio_of(recs, o)
+                r = ratio_of(recs, o, a.min_seeds)
                 if r:
                     row["ratios"][o] = r
                     pooled[o][0] += r["dof"] * r["ratio"] ** 2

@@ -84,18 +84,20 @@ std::size_t field_cells(double l) { return std::max<std::size_t>(8, static_cast<
 
 FieldCorrelations field_correlations(const FieldSample& f, std::size_t nx, std::size_t ny, int threads,
                                      FieldScratch& scratch) {
-  // the cell with its images above (x + shift, y + ly) and below (x - shift, y - ly), on rows
-  // -1 .. ny + ny/2 (stored from 0): lags in y up to ny/2 from the cell's rows 1 .. ny then cross
-  // the shifted boundary as the minimum image of a pair does, and the cells next to the boundary
-  // get every grain near them. An image whose deposit reaches no row a lag reads is left out.
+  // the cell with its images above (x + shift, y + ly) and below (x - shift, y - ly), on stored
+  // rows 0 .. ny + ny/2 (row 0 the image row below, the cell's own rows 1 .. ny): lags in y up to
+  // ny/2 from the cell's rows then cross the shifted boundary as the minimum image of a pair
+  // does, and the cells next to the boundary get every grain near them. An image whose deposit
+  // starts past the last row a lag reads is left out, by the deposit's own first row.
   const double hx = f.lx / static_cast<double>(nx), hy = f.ly / static_cast<double>(ny);
   Grid g(nx, ny + ny / 2 + 1, false, scratch);
-  const double above = (static_cast<double>(g.rows) - 0.5) * hy;  // from here a deposit starts past the last row
+  const double past_last_row = static_cast<double>(g.rows);
   for (std::size_t i = 0; i < f.n; ++i)
     for (int k = -1; k <= 1; ++k) {
       const double yk = f.y[i] + k * f.ly;
-      if (yk < -hy || yk >= above) continue;
-      g.add((f.x[i] + k * f.shift) / hx, yk / hy + 1.0, f.ux[i], f.uy[i]);
+      const double gy = yk / hy + 1.0;
+      if (yk < -hy || std::floor(gy - 0.5) >= past_last_row) continue;
+      g.add((f.x[i] + k * f.shift) / hx, gy, f.ux[i], f.uy[i]);
     }
   g.to_means();
   // each row twice over (periodic in x) and each column of the extended grid, with 1 where the

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "grainflow/measure/velocity_field.hpp"
@@ -164,32 +165,38 @@ FieldCorrelations correlations_by_definition(const Points& p, double lx, double 
 }
 
 TEST(VelocityField, TheCorrelationsAreTheirDefinitionsSums) {
-  // Gaussian vortices across a shifted boundary, on an odd grid; dense (every cell holds grains)
-  // and sparse (many cells empty, so the counts differ by lag), on 1 and 3 threads
+  // Gaussian vortices across a shifted boundary, on grids odd and even each way; dense (every
+  // cell holds grains) and sparse (many cells empty, so the counts differ by lag); on 1 and 3
+  // threads, the same bits; and with one scratch reused between the correlations and the
+  // spectrum, as the run's part does
   std::mt19937_64 rng(17);
-  const double lx = 51.0, ly = 37.0;
-  for (const double shift : {0.0, 0.37 * lx, 0.93 * lx})
-    for (const std::size_t n : {std::size_t{6000}, std::size_t{150}}) {
-      const Points p = vortex_field(rng, n, lx, ly, shift, 3.0, 20);
-      const std::size_t nx = field_cells(lx), ny = field_cells(ly);
-      const FieldCorrelations want = correlations_by_definition(p, lx, ly, shift, nx, ny);
-      for (const int threads : {1, 3}) {
-        const FieldCorrelations got = field_correlations(
-            {p.x.data(), p.y.data(), p.ux.data(), p.uy.data(), p.x.size(), lx, ly, shift}, nx, ny, threads);
+  FieldScratch scratch;
+  for (const auto& [lx, ly] : {std::pair{51.0, 37.0}, std::pair{37.0, 52.0}})
+    for (const double shift : {0.0, 0.37 * lx, 0.93 * lx})
+      for (const std::size_t n : {std::size_t{6000}, std::size_t{150}}) {
+        const Points p = vortex_field(rng, n, lx, ly, shift, 3.0, 20);
+        const std::size_t nx = field_cells(lx), ny = field_cells(ly);
+        const FieldSample f{p.x.data(), p.y.data(), p.ux.data(), p.uy.data(), p.x.size(), lx, ly, shift};
+        const FieldCorrelations want = correlations_by_definition(p, lx, ly, shift, nx, ny);
+        const FieldCorrelations one = field_correlations(f, nx, ny, 1, scratch);
+        energy_shells(f, nx, ny, nx + ny, scratch);  // leaves the scratch holding the other grid
+        const FieldCorrelations three = field_correlations(f, nx, ny, 3, scratch);
         const auto expect_same = [&](const std::vector<double>& g, const std::vector<double>& e, const char* what) {
           ASSERT_EQ(g.size(), e.size()) << what;
           for (std::size_t l = 0; l < e.size(); ++l)
             EXPECT_NEAR(g[l], e[l], 1e-12 * std::abs(e[0])) << what << " lag " << l << " shift " << shift << " n " << n;
         };
-        expect_same(got.cyy_x, want.cyy_x, "cyy_x");
-        expect_same(got.cxx_y, want.cxx_y, "cxx_y");
-        EXPECT_EQ(got.cyy_x_count, want.cyy_x_count) << "shift " << shift << " n " << n;
-        EXPECT_EQ(got.cxx_y_count, want.cxx_y_count) << "shift " << shift << " n " << n;
+        expect_same(one.cyy_x, want.cyy_x, "cyy_x");
+        expect_same(one.cxx_y, want.cxx_y, "cxx_y");
+        EXPECT_EQ(one.cyy_x_count, want.cyy_x_count) << "shift " << shift << " n " << n;
+        EXPECT_EQ(one.cxx_y_count, want.cxx_y_count) << "shift " << shift << " n " << n;
+        EXPECT_EQ(three.cyy_x, one.cyy_x) << "3 threads, shift " << shift << " n " << n;
+        EXPECT_EQ(three.cxx_y, one.cxx_y) << "3 threads, shift " << shift << " n " << n;
+        EXPECT_EQ(three.cxx_y_count, one.cxx_y_count);
         if (n == 150) {  // the sparse case has empty cells
           EXPECT_LT(want.cxx_y_count.back(), want.cxx_y_count.front());
         }
       }
-    }
 }
 
 TEST(VelocityField, AModeOfTheCellLandsInItsShellAndTheSpectrumSumsToItsEnergy) {
