@@ -140,6 +140,17 @@ void VelocityField::report(const SteadyWindow& window, nlohmann::json& record) c
     o["vortex_size"]["bound"] = "C_yy is lowest at half the cell: the vortex size is at least this";
   }
   o["C_yy_first_zero"] = observable(all.zero, zero);
+  // a length read off the curve (where it crosses zero, where it is lowest) is not a smooth
+  // function of the samples, and its jackknife error came out too small against the seeds'
+  // scatter: 1.4x for the zero (12 degrees of freedom), 2.1x for the lowest point (6), where the
+  // share's was right (1.08) (results/size-study/README.md, tools/error_calibration.py)
+  for (const char* length : {"vortex_size", "C_yy_first_zero"})
+    if (o[length]["stderr"].is_number()) {
+      o[length]["reliable"] = false;
+      o[length]["approximate_because"] =
+          "a length read off C_yy: its jackknife error is 1.4-2.1x too small against seed scatter "
+          "(results/size-study/README.md)";
+    }
   o["long_wave_share"] = observable(all.long_wave_share, share);
   o["long_wave_slope"] = observable(all.long_wave_slope, slope);
   const Group s = sum_of(steady);

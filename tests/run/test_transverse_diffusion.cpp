@@ -73,4 +73,12 @@ TEST(TransverseDiffusion, ARunReportsDAndTheVortexSizeWithErrors) {
   EXPECT_LE(o["vortex_size"]["value"].get<double>(),
             0.5 * r["velocity_field"]["grid"][0].get<double>() * r["velocity_field"]["cell"][0].get<double>() + 1e-9);
   EXPECT_TRUE(o["long_wave_share"]["value"].is_number());
+  // the lengths read off C_yy carry an error the size study found too small: marked approximate,
+  // with the reason wherever they have an error at all
+  for (const char* length : {"vortex_size", "C_yy_first_zero"}) {
+    EXPECT_FALSE(o[length]["reliable"].get<bool>()) << length;
+    if (o[length]["stderr"].is_number()) {
+      EXPECT_TRUE(o[length].contains("approximate_because")) << length;
+    }
+  }
 }
