@@ -25,9 +25,13 @@ case $kind in
     # install.consumer, which links a plain (uninstrumented) project against the instrumented
     # engine and cannot link without the sanitizer runtime. CI took 25 to 28 minutes with this
     # step at -O2 over the whole tree, 19.5 minutes (1169 s) with -O1 and the two targets, and
-    # 16 minutes (958 s) with -g1 and the front end and suite at -O0 (CMakeLists.txt).
+    # 16 minutes (958 s) with -g1 and the front end and suite at -O0 (CMakeLists.txt). Also left
+    # out since 2026-12-25: three long physics runs added later (FIRE against the dashpots' long
+    # waves, a weak ring's significance, tiled copies forgetting each other under shear), 69, 54
+    # and 19 s under ASan, whose kernels the short FIRE, ringing and tiling tests kept here run;
+    # with them this step's suite took 261 s of a CI run of 1078 s.
     ctest --test-dir build-asan -j2 --output-on-failure \
-      -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|cli\.(clone_resume|sigint_resume|kill_resume|run_progress)|install\.consumer"
+      -E "HardCases\.|SteadyShear\.|ThreadDeterminism\.|ShearRun\.(TargetError|PsiTarget)|Preparation\.FireTakesOutTheLongWaves|PsiRinging\.AWeakRing|TiledPacking\.ShearedCopiesForget|cli\.(clone_resume|sigint_resume|kill_resume|run_progress)|install\.consumer"
     ;;
   thread)
     for p in clang libomp-dev; do
