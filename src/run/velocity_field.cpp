@@ -142,13 +142,13 @@ void VelocityField::report(const SteadyWindow& window, nlohmann::json& record) c
   o["C_yy_first_zero"] = observable(all.zero, zero);
   // a length read off the curve (where it crosses zero, where it is lowest) is not a smooth
   // function of the samples, and its jackknife error came out too small against the seeds'
-  // scatter: 1.4x for the zero (12 degrees of freedom), 2.1x for the lowest point (6), where the
-  // share's was right (1.08) (results/size-study/README.md, tools/error_calibration.py)
+  // scatter, where the share's held (the figures: docs/model.md section 16, from
+  // tools/error_calibration.py on results/size-study)
   for (const char* length : {"vortex_size", "C_yy_first_zero"})
     if (o[length]["stderr"].is_number()) {
       o[length]["reliable"] = false;
       o[length]["approximate_because"] =
-          "a length read off C_yy: its jackknife error is 1.4-2.1x too small against seed scatter "
+          "a length read off C_yy: its jackknife error is 1.3-2.1x too small against seed scatter "
           "(results/size-study/README.md)";
     }
   o["long_wave_share"] = observable(all.long_wave_share, share);
