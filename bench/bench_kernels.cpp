@@ -29,6 +29,7 @@ std::unique_ptr<grainflow::Simulation> sheared(std::size_t n, int threads) {
 
 void BM_TimeStep(benchmark::State& state) {
   auto sim = sheared(static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)));
+  sim->keep_pair_forces(false);  // as a run's steps between samples (Simulation::keep_pair_forces)
   for (auto _ : state) sim->step();
   state.counters["particle_steps_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * static_cast<double>(state.range(0)), benchmark::Counter::kIsRate);

@@ -9,7 +9,9 @@
 #include "cli.hpp"
 #include "grainflow/core/input_error.hpp"
 #include "grainflow/core/version.hpp"
+#include "grainflow/run/measurement_observer.hpp"
 #include "grainflow/run/paper_measurements.hpp"
+#include "grainflow/run/shear_loop.hpp"
 
 namespace grainflow::cli {
 
@@ -40,6 +42,10 @@ int bench_command(BenchFlags& b) {
   plan.tiles = f.spec.tiles;
   const std::unique_ptr<MeasurementSet> measurements = paper_measurements(*sim, plan);
   MeasurementSet& meas = *measurements;
+  // the shear run's own loop, so that its steps keep the pair forces as a run's do
+  MeasurementObserver observe(meas);
+  ShearLoop loop;
+  loop.add(observe);
   std::vector<double> rates;
   nlohmann::json phases = nlohmann::json::array();
   for (int r = 0; r < b.repeats; ++r) {
@@ -47,10 +53,7 @@ int bench_command(BenchFlags& b) {
     const auto builds0 = sim->list_builds();
     const double meas0 = meas.wall_seconds();
     const auto t0 = std::chrono::steady_clock::now();
-    for (long long k = 0; k < b.steps; ++k) {
-      sim->step();
-      meas.after_step(*sim);
-    }
+    loop.run(*sim, 0, b.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rates.push_back(static_cast<double>(f.spec.n) * static_cast<double>(b.steps) / wall);
     const auto& pt = sim->phase_times();

@@ -31,6 +31,12 @@ void MeasurementSet::after_step(const Simulation& sim) {
   wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+bool MeasurementSet::next_step_reads_pair_forces() const {
+  for (const auto& part : parts_)
+    if (part->reads_pair_forces() && (steps_seen_ + 1) % part->cadence() == 0) return true;
+  return false;
+}
+
 const std::vector<double>& MeasurementSet::series(std::string_view name) const {
   for (const auto& part : parts_)
     for (const auto& [n, s] : part->series())

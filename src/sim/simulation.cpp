@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -65,6 +66,11 @@ double stable_time_step(const Particles& p, const ContactLaw& law, double steps_
   if (!std::isfinite(m2)) m2 = m1;
   const double m_eff = m1 * m2 / (m1 + m2);
   return law.contact_duration(m_eff) / steps_per_collision;
+}
+
+std::size_t force_block_grains(std::size_t n) {
+  const auto chunks = static_cast<std::size_t>(std::ceil(8.0 * std::sqrt(static_cast<double>(n)) / kGrainChunk));
+  return kGrainChunk * std::max<std::size_t>(1, chunks);
 }
 
 Simulation::Simulation(SimParams params, Particles grains, LeesEdwardsBox box)
@@ -182,6 +188,9 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   double* xi = history_.xi.data();
   double *pfx = pair_fx_.data(), *pfy = pair_fy_.data(), *pft = pair_ft_.data();
   std::uint8_t* live = pair_live_.data();
+  double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
+  // every pair's force in its slot, for a reader after this step; the rolling pass reads them back
+  const bool keep = keep_pair_forces_ || law_.mu_roll > 0.0;
 
   // Pair loop, in two passes over each chunk of the list (docs/performance.md):
   // 1. every listed pair: minimum image and contact test; an apart pair gets zero force and
@@ -192,8 +201,9 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   // and serialised the long sqrt-divide chains of successive pairs; without branches they
   // overlap (1.8x faster at N = 10^4). The one branch left, clearing a pair that has just
   // parted, is rarely taken. Sums run in orders fixed by the chunks and blocks of the list: the
-  // result does not depend on the thread count.
-  auto pair_range = [=](std::size_t lo, std::size_t hi) {
+  // result does not depend on the thread count. [lo, hi) lies in the rows of one grain block,
+  // whose grains end at grain_hi (force_block_grains() says why blocks).
+  auto pair_range = [=](std::size_t lo, std::size_t hi, std::uint32_t grain_hi) {
     const LeesEdwardsBox b = box;  // local copies stay in registers across the stores
     const ContactLaw l = law;
     const double h = dt;
@@ -226,7 +236,8 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
     // Pass 2, per block of touching pairs, in three loops: (a) gather each pair's inputs into
     // contiguous buffers; (b) the force, a loop without branches over those buffers that the
     // compiler vectorises (8 pairs an AVX-512 instruction; 1.15x on the whole step); (c) the
-    // spring and force slots back in list order, and the sums, in list order.
+    // springs back in list order, and each force added to both grains (Newton's third law) in
+    // list order, or to the partner through the pair's slot when it is in a later block.
     std::array<double, 8> acc{};
     auto force_blocks = [&](auto frictional, auto clipped, auto damped) {
       for (std::size_t c0 = 0; c0 < nt; c0 += kForceBlock) {
@@ -291,11 +302,23 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
         acc[7] += s7;
         for (std::size_t c = 0; c < m; ++c) {
           const std::uint32_t k = touch[c0 + c];
+          const std::uint32_t i = owner[k], j = partner[k];
           xi[k] = gxi[c];
           live[k] = 1;
-          pfx[k] = ofx[c];
-          pfy[k] = ofy[c];
-          pft[k] = oft[c];
+          fx[i] += ofx[c];
+          fy[i] += ofy[c];
+          tq[i] += oft[c];  // f_t sums; times r_i once the grain's sum is whole
+          const bool later_block = j >= grain_hi;
+          if (!later_block) {
+            fx[j] -= ofx[c];
+            fy[j] -= ofy[c];
+            tq[j] += oft[c];  // both grains turn the same way: T_i = r_i f_t, T_j = r_j f_t
+          }
+          if (keep || later_block) {
+            pfx[k] = ofx[c];
+            pfy[k] = ofy[c];
+            pft[k] = oft[c];
+          }
         }
       }
     };
@@ -338,22 +361,22 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       ptr[k] = r_eff * rolling_force(l.kr, l.mu_roll, fn, r_eff * (om[i] - om[j]), dt, roll[k]);
     }
   };
-  // gather: each grain adds its pairs in list order, then those where it is the partner
+  // After the barrier, each grain's sum made whole: the pairs of earlier blocks where it is the
+  // partner, from their slots in pair order. Those are the first of its column (a column is in
+  // pair order, and an earlier block's pairs precede the grain's own block's first pair).
+  // [lo, hi) lies in one block (a block is whole grain chunks).
   const std::uint32_t *row = list_.row_start.data(), *col = list_.col_start.data(), *cp = list_.col_pair.data();
-  double *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
-  auto gather_range = [=](std::size_t lo, std::size_t hi) {
+  const std::size_t n = p_.size();
+  const std::size_t block_grains = force_block_grains(n);
+  auto finish_range = [=](std::size_t lo, std::size_t hi) {
+    const std::uint32_t block_first_pair = row[lo / block_grains * block_grains];
     for (std::size_t i = lo; i < hi; ++i) {
-      double gx = 0.0, gy = 0.0, gt = 0.0;
-      for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-        gx += pfx[k];
-        gy += pfy[k];
-        gt += pft[k];
-      }
-      for (std::uint32_t m = col[i]; m < col[i + 1]; ++m) {
+      double gx = fx[i], gy = fy[i], gt = tq[i];
+      for (std::uint32_t m = col[i]; m < col[i + 1] && cp[m] < block_first_pair; ++m) {
         const std::uint32_t k = cp[m];
         gx -= pfx[k];
         gy -= pfy[k];
-        gt += pft[k];  // both grains turn the same way: T_i = r_i f_t, T_j = r_j f_t
+        gt += pft[k];
       }
       fx[i] = gx;
       fy[i] = gy;
@@ -368,33 +391,40 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   };
 
   // One parallel region for the whole pass (a region costs about 4 us on two threads here):
-  // the pair chunks, one barrier, then per chunk of grains the gather and, in a step, the
-  // second half kick and the kinetic stress of the same grains while they are in cache. The
-  // kinetic sums use the chunks of kinetic_stress(): the same bits as a separate pass.
-  const std::size_t n = p_.size();
-  const std::size_t n_pairs = list_.pair_count();
-  const long long pair_chunks = static_cast<long long>(chunk_count(n_pairs, kPairChunk));
+  // the grain blocks' pairs, one barrier, then per chunk of grains the sums made whole and, in
+  // a step, the second half kick and the kinetic stress of the same grains while they are in
+  // cache. The kinetic sums use the chunks of kinetic_stress(): the same bits as a separate pass.
+  const std::size_t blocks = chunk_count(n, block_grains);
   const long long grain_chunks = static_cast<long long>(chunk_count(n, kGrainChunk));
-  partials8_.assign(static_cast<std::size_t>(pair_chunks), {});
+  partials8_.assign(blocks, {});
   partials3_.assign(second_kick ? static_cast<std::size_t>(grain_chunks) : 0, {});
   const double half_dt = 0.5 * dt_, gd = box_.shear_rate(), y_mid = 0.5 * box_.ly();
   SecondKickTimes times;
   using clock = std::chrono::steady_clock;
-  pair_claims_.reset(static_cast<std::size_t>(pair_chunks), params_.threads);
+  block_claims_.reset(blocks, params_.threads);
 #pragma omp parallel num_threads(params_.threads)
   {
-    pair_claims_.run([&](std::size_t c) {
-      const Block b = chunk_block(c, n_pairs, kPairChunk);
-      partials8_[c] = pair_range(b.lo, b.hi);
-      if (roll) rolling_range(b.lo, b.hi);
+    block_claims_.run([&](std::size_t c) {
+      const Block g = chunk_block(c, n, block_grains);
+      std::fill(fx + g.lo, fx + g.hi, 0.0);  // only this block's pairs add to them directly
+      std::fill(fy + g.lo, fy + g.hi, 0.0);
+      std::fill(tq + g.lo, tq + g.hi, 0.0);
+      std::array<double, 8> acc{};
+      for (std::size_t lo = row[g.lo]; lo < row[g.hi]; lo += kPairChunk) {
+        const std::size_t hi = std::min<std::size_t>(row[g.hi], lo + kPairChunk);
+        const std::array<double, 8> s = pair_range(lo, hi, static_cast<std::uint32_t>(g.hi));
+        for (std::size_t m = 0; m < 8; ++m) acc[m] += s[m];
+        if (roll) rolling_range(lo, hi);
+      }
+      partials8_[c] = acc;
     });
 #pragma omp barrier
-    // every pair force is in its slot
+    // every block's pairs are added, and the pairs into later blocks are in their slots
     const bool timed = omp_get_thread_num() == 0;  // the phase split is the first thread's
 #pragma omp for schedule(static)
     for (long long c = 0; c < grain_chunks; ++c) {
       const Block b = chunk_block(static_cast<std::size_t>(c), n, kGrainChunk);
-      gather_range(b.lo, b.hi);
+      finish_range(b.lo, b.hi);
       if (!second_kick) continue;
       const auto t0 = timed ? clock::now() : clock::time_point{};
       kick_range(p_, half_dt, b.lo, b.hi);
@@ -415,6 +445,7 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
   summary_.stiffness_yy = sums[5] * inv_area;
   summary_.contacts = sums[6];
   summary_.sliding = sums[7];
+  pair_forces_kept_ = keep;
   if (!std::isfinite(sums[0] + sums[3]))
     throw SimulationError("non-finite contact force at step " + std::to_string(steps_) + " (time step too large?)");
   if (second_kick) {
@@ -423,6 +454,18 @@ Simulation::SecondKickTimes Simulation::compute_forces(double spring_dt, bool se
       throw SimulationError("non-finite velocity at step " + std::to_string(steps_));
   }
   return times;
+}
+
+const std::vector<double>& Simulation::pair_fx() const {
+  if (!pair_forces_kept_)
+    throw std::logic_error("the pair forces of step " + std::to_string(steps_) +
+                           " were not kept: call keep_pair_forces(true) before the step whose forces are read");
+  return pair_fx_;
+}
+
+const std::vector<double>& Simulation::pair_fy() const {
+  (void)pair_fx();  // the same check
+  return pair_fy_;
 }
 
 Stress Simulation::kinetic_stress() const {
@@ -573,7 +616,8 @@ std::unique_ptr<Simulation> restore_simulation(SimParams params, const nlohmann:
 }
 
 void Simulation::restore_exact_state(const nlohmann::json& j) {
-  if (j.at("particles").at("x").size() != p_.size()) throw InputError("checkpoint", "holds a different number of grains");
+  if (j.at("particles").at("x").size() != p_.size())
+    throw InputError("checkpoint", "holds a different number of grains");
   p_ = particles_of_exact_state(j);
   box_ = box_of_exact_state(j);
   const auto& l = j.at("list");
@@ -604,7 +648,8 @@ void Simulation::restore_exact_state(const nlohmann::json& j) {
   list_builds_ = c.at("list_builds").get<std::int64_t>();
   params_.control = static_cast<CellControl>(j.at("control").at("mode").get<int>());
   params_.pressure.response_time = j.at("control").at("response_time").get<double>();
-  update_pair_constants();  // per-pair constants and slots follow the restored list
+  update_pair_constants();    // per-pair constants and slots follow the restored list
+  pair_forces_kept_ = false;  // its slots are zero, not the saved step's forces
 }
 
 }  // namespace grainflow

@@ -15,9 +15,10 @@ TEST(ControlLimits, ErrorsTheHeightControlHasNotSampledAreMarkedApproximate) {
     s.n = 300;
     s.strain = strain;
     s.threads = 1;
-    s.seed = 6;
+    s.seed = 8;
     s.response_strain = response_strain;
-    // the trajectory the case below was found on (phi's own n_eff above 20, the control's below)
+    // a trajectory with the case below (phi's own n_eff above 20, the control's below): seeds
+    // 1, 5, 7 and 8 of 1-8 have it (phi's n_eff 28-37), the others 15-19 (2026-12-25)
     s.preparation = PreparationMethod::Compression;
     return run_shear(s)["observables"];
   };

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "grainflow/contact/contact_force.hpp"
@@ -69,15 +71,19 @@ Reference brute_force(const Simulation& sim, const std::map<std::pair<std::uint3
   return ref;
 }
 
-}  // namespace
-
-TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
+// n grains on `threads` threads; `keep`: every pair's force in its slot, or (as most steps of
+// a run) only those into later blocks of the force pass (force_block_grains)
+void expect_brute_force_sums(std::size_t n, int threads, bool keep) {
+  SCOPED_TRACE(std::to_string(n) + " grains, " + std::to_string(threads) + " threads, keep " + std::to_string(keep));
   ShearRunSpec s;
   s.inertial_number = 0.3;  // fast flow: many springs at the Coulomb limit
-  s.n = 400;
+  s.n = n;
   s.seed = 11;
+  s.threads = threads;
+  s.min_grains_per_thread = 1;
   nlohmann::json prep;
   auto sim = prepare_shear(s, prep);
+  sim->keep_pair_forces(keep);
   sim->run_steps(4000);  // springs loaded, grains across the Lees-Edwards boundary
   // present springs by pair, then re-evaluate the present state with the springs held
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> springs;
@@ -86,7 +92,7 @@ TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
   sim->refresh();
   const Reference ref = brute_force(*sim, springs);
 
-  ASSERT_GT(ref.contacts, 100);
+  ASSERT_GT(ref.contacts, static_cast<int>(n / 4));
   ASSERT_GT(ref.sliding, 0);  // the slip branch is exercised
   EXPECT_EQ(sim->forces().contacts, ref.contacts);
   EXPECT_EQ(sim->forces().sliding, ref.sliding);
@@ -109,6 +115,21 @@ TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
       const ImageDisplacement r = sim->box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i]);
       EXPECT_LT(std::hypot(r.dx, r.dy), p.radius[i] + p.radius[j]);
     }
+  // the slots hold every pair's force only when kept
+  EXPECT_EQ(sim->pair_forces_kept(), keep);
+  if (!keep) {
+    EXPECT_THROW(sim->pair_fx(), std::logic_error);
+  }
+}
+
+}  // namespace
+
+TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
+  expect_brute_force_sums(400, 1, true);  // one block of the force pass
+  // 3000 grains: six blocks, a tenth or more of the touching pairs into a later block
+  ASSERT_EQ(force_block_grains(3000), 512u);
+  for (int threads : {1, 2})
+    for (bool keep : {true, false}) expect_brute_force_sums(3000, threads, keep);
 }
 
 TEST(Select, ReturnsEitherValueBitForBit) {

@@ -253,7 +253,7 @@ TEST(Preparation, FireBringsThePackingToRestAtPInFewerStepsThanTheCompression) {
   EXPECT_GT(rep.fire_stops, 0);
   EXPECT_LT(rep.steps, old.steps / 2) << "FIRE " << rep.steps << " steps, compression " << old.steps;
   EXPECT_GT(rep.solid_fraction, 0.75);  // jammed: the frictional packing at K = 1e-3 is near 0.79
-  ShearRunSpec s;  // FIRE is the default, and says so in the key
+  ShearRunSpec s;                       // FIRE is the default, and says so in the key
   EXPECT_EQ(run_parameters(s)["preparation"], "fire");
   EXPECT_EQ(packing_key(s)["preparation"], "fire");
   s.preparation = PreparationMethod::Compression;
@@ -272,10 +272,10 @@ TEST(Preparation, FireTakesOutTheLongWavesThatTheDashpotsDampTheLessTheLongerThe
   params.contact.restitution = kPreparationRestitution;
   params.steps_per_collision = kFireStepsPerCollision;
   // the largest amplitude of v_x = a sin(2 pi y / L_y) over t in [5, 10] t_i, over a(0)
-  auto amplitude_left = [&](std::size_t n, bool fire) {
+  auto amplitude_left = [&](std::size_t n, bool fire, unsigned seed) {
     PackingSpec spec;
     spec.n = n;
-    spec.seed = 4;
+    spec.seed = seed;
     RandomGas gas = random_gas(spec, 1.0);
     Simulation sim(params, std::move(gas.grains), gas.box);
     EXPECT_TRUE(compress_to_pressure(sim, 500.0, {}, nullptr, PreparationMethod::Fire).converged);
@@ -305,8 +305,14 @@ TEST(Preparation, FireTakesOutTheLongWavesThatTheDashpotsDampTheLessTheLongerThe
     }
     return most / a0;
   };
-  const double short_wave = amplitude_left(2000, false), long_wave = amplitude_left(8000, false);
-  const double short_fire = amplitude_left(2000, true), long_fire = amplitude_left(8000, true);
+  // under the dashpots, the mean of three packings: one packing's amplitude depends on it
+  // (0.03-0.28 at L and 0.20-0.48 at 2 L over seeds 1-6, and one seed in six was below 1.4x)
+  double short_wave = 0.0, long_wave = 0.0;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    short_wave += amplitude_left(2000, false, seed) / 3.0;
+    long_wave += amplitude_left(8000, false, seed) / 3.0;
+  }
+  const double short_fire = amplitude_left(2000, true, 4), long_fire = amplitude_left(8000, true, 4);
   EXPECT_GT(long_wave, 1.4 * short_wave) << "dashpots: " << short_wave << " at L, " << long_wave << " at 2 L";
   EXPECT_LT(short_fire, 0.1);
   EXPECT_LT(long_fire, 0.1);

@@ -1,5 +1,6 @@
-// The same seed gives bitwise the same trajectory on 1 and 2 threads: pair forces live in
-// per-pair slots gathered in a fixed order, and reductions add fixed chunks in order.
+// The same seed gives bitwise the same trajectory on 1 and 2 threads: the force pass's grain
+// blocks depend on N alone (1200 grains: three blocks, pairs across their edges through slots),
+// and reductions add fixed chunks in order.
 #include <gtest/gtest.h>
 
 #include "grainflow/run/shear_run.hpp"
@@ -7,7 +8,7 @@
 using namespace grainflow;
 
 namespace {
-Particles sheared_state(int threads) {
+Particles sheared_state(int threads, bool keep_pair_forces = true) {
   ShearRunSpec s;
   s.inertial_number = 0.1;
   s.n = 1200;
@@ -16,10 +17,21 @@ Particles sheared_state(int threads) {
   s.seed = 8;
   nlohmann::json prep;
   auto sim = prepare_shear(s, prep);
+  sim->keep_pair_forces(keep_pair_forces);
   sim->run_steps(3000);
   return sim->particles();
 }
 }  // namespace
+
+TEST(ThreadDeterminism, KeepingThePairForcesDoesNotChangeTheTrajectory) {
+  // every pair's force written to its slot, or only those into later blocks: the same sums
+  for (int threads : {1, 2}) {
+    const Particles a = sheared_state(threads, true), b = sheared_state(threads, false);
+    EXPECT_EQ(a.x, b.x) << threads << " threads";
+    EXPECT_EQ(a.vx, b.vx) << threads << " threads";
+    EXPECT_EQ(a.omega, b.omega) << threads << " threads";
+  }
+}
 
 TEST(ThreadDeterminism, OneTwoAndThreeThreadsGiveTheSameTrajectory) {
   // three threads split the 1200 grains and the pair chunks unevenly
@@ -55,9 +67,9 @@ TEST(ThreadDeterminism, ARunsRecordIsTheSameOnOneTwoAndThreeThreads) {
   ASSERT_GT(a["psi"]["psi"].size(), 10u);
   for (int threads : {2, 3}) {
     const nlohmann::json b = record(threads);
-    for (const char* k : {"observables", "pdfs", "psi", "layers", "velocity_profile", "velocity_field",
-                          "transverse_diffusion", "beta_definitions", "series", "steady_state", "homogeneity",
-                          "finite_size"})
+    for (const char* k :
+         {"observables", "pdfs", "psi", "layers", "velocity_profile", "velocity_field", "transverse_diffusion",
+          "beta_definitions", "series", "steady_state", "homogeneity", "finite_size"})
       EXPECT_EQ(a[k], b[k]) << k << " on " << threads << " threads";
   }
 }

@@ -1,12 +1,12 @@
 #pragma once
 // Half Verlet list in compressed rows: row i lists the partners j > i (ascending) whose
 // minimum-image distance was below r_i + r_j + skin at the last build. A transposed index
-// lets each particle gather the forces of the pairs where it is the partner, in a fixed
-// order, so the force sum does not depend on the thread count.
-#include "grainflow/core/counting_sort.hpp"
+// lists the pairs where each particle is the partner, in pair order: the force pass reads
+// from it the pairs whose owner ran in an earlier block (Simulation::compute_forces).
 #include <cstdint>
 #include <vector>
 
+#include "grainflow/core/counting_sort.hpp"
 #include "grainflow/geometry/lees_edwards_box.hpp"
 #include "grainflow/state/particles.hpp"
 

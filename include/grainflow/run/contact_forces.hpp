@@ -16,6 +16,7 @@ class ContactForces : public MeasurementPart {
   ContactForces(const Simulation& sim, const MeasurementPlan& plan);
   const char* name() const override { return "contact_forces"; }
   std::int64_t cadence() const override { return plan_.steps_per_sample; }
+  bool reads_pair_forces() const override { return true; }
   void sample(const Simulation& sim) override;
   nlohmann::json state() const override;
   void restore(const nlohmann::json& j) override;

@@ -12,6 +12,7 @@ class DefinitionReadings : public MeasurementPart {
   DefinitionReadings(const Simulation& sim, const MeasurementPlan& plan);
   const char* name() const override { return "definition_readings"; }
   std::int64_t cadence() const override { return steps_per_sample_; }
+  bool reads_pair_forces() const override { return true; }
   void sample(const Simulation& sim) override;
   nlohmann::json state() const override;
   void restore(const nlohmann::json& j) override;

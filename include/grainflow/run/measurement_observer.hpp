@@ -10,6 +10,7 @@ class MeasurementObserver : public StepObserver {
   explicit MeasurementObserver(MeasurementSet& set) : set_(set) {}
   std::int64_t cadence() const override { return 1; }  // each part keeps its own cadence
   void after_step(const Simulation& sim, std::int64_t, LoopStop&) override { set_.after_step(sim); }
+  bool reads_pair_forces(std::int64_t) const override { return set_.next_step_reads_pair_forces(); }
 
  private:
   MeasurementSet& set_;

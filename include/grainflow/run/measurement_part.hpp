@@ -43,6 +43,8 @@ class MeasurementPart {
   // sample() is called after every cadence()-th step
   virtual std::int64_t cadence() const = 0;
   virtual void sample(const Simulation& sim) = 0;
+  // whether sample() reads the pair forces (Simulation::pair_fx): the step before keeps them
+  virtual bool reads_pair_forces() const { return false; }
   virtual nlohmann::json state() const = 0;
   // onto a part made for the same run (plan and grains) as the one that saved it
   virtual void restore(const nlohmann::json& state) = 0;

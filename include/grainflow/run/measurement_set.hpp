@@ -20,6 +20,8 @@ class MeasurementSet : public SeriesLookup {
 
   // call after every step
   void after_step(const Simulation& sim);
+  // whether a part sampled after the next step reads the pair forces
+  bool next_step_reads_pair_forces() const;
 
   std::size_t samples() const { return sample_step_.size(); }
   std::int64_t steps_per_sample() const { return steps_per_sample_; }

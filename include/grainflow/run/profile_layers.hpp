@@ -30,6 +30,7 @@ class ProfileLayers : public MeasurementPart {
   ProfileLayers(const Simulation& sim, const MeasurementPlan& plan);
   const char* name() const override { return "profile_layers"; }
   std::int64_t cadence() const override { return plan_.steps_per_sample; }
+  bool reads_pair_forces() const override { return true; }
   void sample(const Simulation& sim) override;
   nlohmann::json state() const override;
   void restore(const nlohmann::json& j) override;

@@ -29,13 +29,17 @@ class StepObserver {
   virtual std::int64_t cadence() const = 0;
   // `k` counts the shear's steps from its start (a resumed run goes on counting)
   virtual void after_step(const Simulation& sim, std::int64_t k, LoopStop& stop) = 0;
+  // whether its after_step(k) reads the pair forces (Simulation::pair_fx), asked before step
+  // k of those it is called after: the step keeps them only then
+  virtual bool reads_pair_forces(std::int64_t /*k*/) const { return false; }
 };
 
 class ShearLoop {
  public:
   // registration: observers of a step are called in the order they were added
   void add(StepObserver& observer) { observers_.push_back(&observer); }
-  // steps k_done + 1 .. k_last, or until an observer asks to stop
+  // steps k_done + 1 .. k_last, or until an observer asks to stop; the simulation keeps its
+  // pair forces only for the steps whose observers read them, and keeps them again after
   LoopStop run(Simulation& sim, std::int64_t k_done, std::int64_t k_last) const;
 
  private:

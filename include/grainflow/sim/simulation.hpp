@@ -60,6 +60,15 @@ struct ForceSummary {
   double sliding = 0.0;   // of those, at the Coulomb limit this step
 };
 
+// Grains a block of the force pass holds: one thread runs a block's pairs (its grains' rows)
+// and adds each force to both grains straight away, but to a partner in a later block only
+// through the pair's slot, after the barrier. In the grains' row order of list cells a grain's
+// partners lie within about two rows of cells ahead, about 2 sqrt(N) grains, so blocks of about
+// 8 sqrt(N) grains (whole grain chunks) send a small share of the pairs through slots (the
+// share, measured: docs/performance.md "Forces without slots"). It depends on N alone, never on
+// the thread count: each grain's sum has the same order, and the same bits, on any count.
+std::size_t force_block_grains(std::size_t n);
+
 // Wall time spent in each stage of step() [s], for the benchmark's breakdown.
 struct PhaseTimes {
   double integrate = 0, pressure = 0, neighbor = 0, forces = 0;
@@ -101,9 +110,17 @@ class Simulation {
   double kinetic_energy() const;  // total, lab frame, translation + rotation
   double coordination() const { return 2.0 * summary_.contacts / static_cast<double>(p_.size()); }
 
-  // per-pair forces of the last evaluation, on `owner` from `partner` [P d]
-  const std::vector<double>& pair_fx() const { return pair_fx_; }
-  const std::vector<double>& pair_fy() const { return pair_fy_; }
+  // Per-pair forces of the last evaluation, on `owner` from `partner` [P d]; only if that
+  // evaluation kept them (keep_pair_forces), else a std::logic_error names the step.
+  const std::vector<double>& pair_fx() const;
+  const std::vector<double>& pair_fy() const;
+  // Whether the following evaluations keep every pair's force in its slot for pair_fx() (by
+  // default they do). Without it a step adds each force straight into its two grains and writes
+  // only the pairs into later blocks (force_block_grains), a third less memory traffic at 10^6
+  // grains; the grains' forces and the dynamics are the same bits either way. The shear loop
+  // keeps them only for a step whose sample reads them (StepObserver::reads_pair_forces).
+  void keep_pair_forces(bool keep) { keep_pair_forces_ = keep; }
+  bool pair_forces_kept() const { return pair_forces_kept_; }
 
   void set_control(CellControl c) { params_.control = c; }
   void set_pressure_control(PressureControl pc) { params_.pressure = pc; }
@@ -156,7 +173,9 @@ class Simulation {
   // or its spring was carried over): only those need clearing when the pair is apart
   std::vector<std::uint8_t> pair_live_;
   std::vector<std::array<double, 8>> partials8_;
-  ChunkClaims pair_claims_;
+  ChunkClaims block_claims_;
+  bool keep_pair_forces_ = true;
+  bool pair_forces_kept_ = false;  // the last evaluation's slots are all its forces
   mutable std::vector<std::array<double, 3>> partials3_;
   ForceSummary summary_;
   Stress kinetic_;  // kinetic stress at the end of the last step
