@@ -36,7 +36,47 @@ std::unique_ptr<Simulation> small_sim() {
   return prepare_shear(s, prep);
 }
 
+// reads the pair forces after its cadence's steps, and may finish the loop after step `may`
+struct ForceReader : StepObserver {
+  ForceReader(std::int64_t every, std::int64_t may) : every_(every), may_(may) {}
+  std::int64_t cadence() const override { return every_; }
+  bool reads_pair_forces(std::int64_t) const override { return true; }
+  bool may_finish(std::int64_t k) const override { return k == may_; }
+  void after_step(const Simulation& sim, std::int64_t k, LoopStop&) override {
+    EXPECT_NO_THROW(sim.pair_fx()) << k;
+    read.push_back(k);
+  }
+  std::int64_t every_, may_;
+  std::vector<std::int64_t> read;
+};
+
+// records after each step whether it kept the pair forces
+struct KeptLog : StepObserver {
+  std::int64_t cadence() const override { return 1; }
+  bool may_finish(std::int64_t k) const override { return k == 13; }
+  void after_step(const Simulation& sim, std::int64_t k, LoopStop&) override {
+    if (sim.pair_forces_kept()) kept.push_back(k);
+  }
+  std::vector<std::int64_t> kept;
+};
+
 }  // namespace
+
+TEST(ShearLoop, KeepsThePairForcesForTheirReadersAndTheStepsItMayEndOn) {
+  auto sim = small_sim();
+  ForceReader reader(4, -1);
+  KeptLog log;
+  ShearLoop loop;
+  loop.add(reader);
+  loop.add(log);
+  loop.run(*sim, 0, 17);
+  EXPECT_EQ(reader.read, (std::vector<std::int64_t>{4, 8, 12, 16}));
+  // the reader's steps, the step an observer may finish after, and the last
+  EXPECT_EQ(log.kept, (std::vector<std::int64_t>{4, 8, 12, 13, 16, 17}));
+  EXPECT_NO_THROW(sim->pair_fx());  // the last step's, for a reader after the loop
+  sim->step();                      // and the next steps keep them again
+  EXPECT_TRUE(sim->pair_forces_kept());
+}
 
 TEST(ShearLoop, ObserversRunAtTheirCadencesInRegistrationOrder) {
   auto sim = small_sim();

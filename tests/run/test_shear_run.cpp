@@ -3,10 +3,26 @@
 // grainflow.run/2 holds its parameters once, with what follows from them apart.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include "grainflow/run/profile_layers.hpp"
 #include "grainflow/run/shear_run.hpp"
 
 using namespace grainflow;
+
+namespace {
+// the contact lines of a snapshot's contacts file (its first line counts them)
+std::size_t snapshot_contacts(const std::string& path) {
+  std::ifstream in(path + ".contacts.xyz");
+  std::size_t declared = 0, lines = 0;
+  in >> declared;
+  for (std::string line; std::getline(in, line);) lines += line.rfind("C ", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(lines, declared);
+  return lines;
+}
+}  // namespace
 
 TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
   ShearRunSpec s;
@@ -16,7 +32,10 @@ TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
   s.target_error = 0.05;
   s.min_strain = 2.0;
   s.max_strain = 40.0;
+  // the snapshot after the run reads the pair forces of the step the target stopped it on
+  s.snapshot = (std::filesystem::temp_directory_path() / "grainflow_target_snapshot.xyz").string();
   const nlohmann::json r = run_shear(s);
+  EXPECT_GT(snapshot_contacts(s.snapshot), 100u);  // 261: Z is about 0.9 at I = 0.3
   EXPECT_EQ(r["run_length"]["stopped_because"], "target_error reached");
   EXPECT_LT(r["run_length"]["worst_relative_error"].get<double>(), 0.05);
   EXPECT_LT(r["run_length"]["sheared_strain"].get<double>(), 40.0);
@@ -35,6 +54,18 @@ TEST(ShearRun, TargetErrorStopsTheRunWhenReached) {
   for (std::size_t b = 0; b < pdf["density"].size(); ++b)
     s1 += pdf["density"][b].get<double>() * (pdf["edges"][b + 1].get<double>() - pdf["edges"][b].get<double>());
   EXPECT_NEAR(s1, 1.0, 1e-9);
+}
+
+TEST(ShearRun, ASnapshotAfterTheLastStepHasItsContactForces) {
+  ShearRunSpec s;
+  s.inertial_number = 0.1;
+  s.n = 300;
+  s.strain = 1.013;  // its last step is not a sample's
+  s.snapshot = (std::filesystem::temp_directory_path() / "grainflow_last_snapshot.xyz").string();
+  const nlohmann::json r = run_shear(s);
+  const std::size_t n = snapshot_contacts(s.snapshot);
+  EXPECT_GT(n, 150u);  // about 1.5 touching pairs a grain
+  EXPECT_LT(n, 600u);
 }
 
 TEST(ShearRun, EveryRecordCarriesItsHomogeneityAndAWarningWhenItFails) {
@@ -96,9 +127,9 @@ TEST(ShearRun, ARecordHoldsItsParametersOnceAndWhatFollowsFromThemApart) {
   EXPECT_DOUBLE_EQ(d["pressure_response_time"].get<double>(), 2.0);  // 1 strain unit = 5 t_i, capped at 2
   EXPECT_DOUBLE_EQ(d["kn"].get<double>(), 1.0 / s.softness);         // K = P d / k_n, P = d = 1
   EXPECT_GT(d["dt"].get<double>(), 0.0);
-  for (const char* k : {"observables", "series", "psi", "pdfs", "velocity_profile", "layers", "homogeneity",
-                        "beta_definitions", "steady_state", "run_length", "health", "preparation", "provenance",
-                        "cell_ringing"})
+  for (const char* k :
+       {"observables", "series", "psi", "pdfs", "velocity_profile", "layers", "homogeneity", "beta_definitions",
+        "steady_state", "run_length", "health", "preparation", "provenance", "cell_ringing"})
     EXPECT_TRUE(r.contains(k)) << k;
   // the ringing's block reads psi's own, written by the run (not computed from the curve)
   EXPECT_TRUE(r["psi"].contains("ringing"));

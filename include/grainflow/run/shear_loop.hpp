@@ -32,14 +32,20 @@ class StepObserver {
   // whether its after_step(k) reads the pair forces (Simulation::pair_fx), asked before step
   // k of those it is called after: the step keeps them only then
   virtual bool reads_pair_forces(std::int64_t /*k*/) const { return false; }
+  // whether its after_step(k) may end the loop as finished: that step, which may be the last,
+  // keeps its pair forces too
+  virtual bool may_finish(std::int64_t /*k*/) const { return false; }
 };
 
 class ShearLoop {
  public:
   // registration: observers of a step are called in the order they were added
   void add(StepObserver& observer) { observers_.push_back(&observer); }
-  // steps k_done + 1 .. k_last, or until an observer asks to stop; the simulation keeps its
-  // pair forces only for the steps whose observers read them, and keeps them again after
+  // steps k_done + 1 .. k_last, or until an observer asks to stop. The simulation keeps its
+  // pair forces only for the steps whose observers read them and for the steps the loop may end
+  // on (k_last, and those an observer may finish it after), so that a reader after the loop (a
+  // snapshot) finds the last step's; after the loop, or an exception out of it, the following
+  // steps keep them again (the default)
   LoopStop run(Simulation& sim, std::int64_t k_done, std::int64_t k_last) const;
 
  private:

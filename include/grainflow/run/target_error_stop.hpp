@@ -34,6 +34,7 @@ class TargetErrorStop : public StepObserver {
         k_first_(k_first) {}
   std::int64_t cadence() const override { return every_; }
   void after_step(const Simulation& sim, std::int64_t k, LoopStop& stop) override;
+  bool may_finish(std::int64_t k) const override { return k >= k_first_; }
   // the worst relative error at the last check (NaN before the first)
   double last_worst_relative_error() const { return last_worst_; }
 
