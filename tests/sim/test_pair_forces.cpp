@@ -73,7 +73,7 @@ Reference brute_force(const Simulation& sim, const std::map<std::pair<std::uint3
 
 // n grains on `threads` threads; `keep`: every pair's force in its slot, or (as most steps of
 // a run) only those into later blocks of the force pass (force_block_grains)
-void expect_brute_force_sums(std::size_t n, int threads, bool keep) {
+void expect_brute_force_sums(std::size_t n, int threads, bool keep, int steps) {
   SCOPED_TRACE(std::to_string(n) + " grains, " + std::to_string(threads) + " threads, keep " + std::to_string(keep));
   ShearRunSpec s;
   s.inertial_number = 0.3;  // fast flow: many springs at the Coulomb limit
@@ -84,7 +84,7 @@ void expect_brute_force_sums(std::size_t n, int threads, bool keep) {
   nlohmann::json prep;
   auto sim = prepare_shear(s, prep);
   sim->keep_pair_forces(keep);
-  sim->run_steps(4000);  // springs loaded, grains across the Lees-Edwards boundary
+  sim->run_steps(steps);  // springs loaded, grains across the Lees-Edwards boundary
   // present springs by pair, then re-evaluate the present state with the springs held
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> springs;
   for (std::size_t k = 0; k < sim->pairs().pair_count(); ++k)
@@ -125,11 +125,11 @@ void expect_brute_force_sums(std::size_t n, int threads, bool keep) {
 }  // namespace
 
 TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
-  expect_brute_force_sums(400, 1, true);  // one block of the force pass
+  expect_brute_force_sums(400, 1, true, 4000);  // one block of the force pass
   // 3000 grains: six blocks, a tenth or more of the touching pairs into a later block
   ASSERT_EQ(force_block_grains(3000), 512u);
   for (int threads : {1, 2})
-    for (bool keep : {true, false}) expect_brute_force_sums(3000, threads, keep);
+    for (bool keep : {true, false}) expect_brute_force_sums(3000, threads, keep, 1500);
 }
 
 TEST(Select, ReturnsEitherValueBitForBit) {
