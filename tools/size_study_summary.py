@@ -214,9 +214,11 @@ def limit_lines(groups, k, i, ns):
         means = [(n, m) for n, m in means if m is not None]
         if len(means) < 2:
             continue
-        (_, a), (_, b) = means[-2], means[-1]
+        (na, a), (nb, b) = means[-2], means[-1]
         z = (b[0] - a[0]) / math.hypot(fit_error(a), fit_error(b))
         rel = (b[0] - a[0]) / abs(a[0]) if a[0] else float("nan")
+        # an observable the largest cells lack (too short a run for it) compares the largest that have it
+        between = "" if (na, nb) == (ns[-2], ns[-1]) else f" (N = {na} to {nb})"
         limit, chi, growth, chi_log = "-", "-", "-", "-"
         if len(means) >= 3:
             widths = np.array([cell_width(groups[(k, i, n)]) for n, _ in means])
@@ -226,7 +228,7 @@ def limit_lines(groups, k, i, ns):
             limit, chi = f"{a0:.4g} ± {math.sqrt(cov[0, 0]):.2g}", f"{chi2 / dof:.2f}"
             _, c, cov, chi2, dof = weighted_line(np.log(widths), y, e)
             growth, chi_log = f"{c:+.3g} ± {math.sqrt(cov[1, 1]):.2g}", f"{chi2 / dof:.2f}"
-        out.append(f"| {head} | {100 * rel:+.1f}% | {z:+.1f} | {'yes' if abs(z) > AGREE_Z else 'no'} | {limit} | {chi} "
+        out.append(f"| {head} | {100 * rel:+.1f}%{between} | {z:+.1f} | {'yes' if abs(z) > AGREE_Z else 'no'} | {limit} | {chi} "
                    f"| {growth} | {chi_log} |")
     out.append("")
     return out
