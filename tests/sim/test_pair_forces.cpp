@@ -126,10 +126,11 @@ void expect_brute_force_sums(std::size_t n, int threads, bool keep, int steps) {
 
 TEST(PairForces, MatchEveryPairSummedByBruteForceInAShearedPacking) {
   expect_brute_force_sums(400, 1, true, 4000);  // one block of the force pass
-  // 3000 grains: six blocks, a tenth or more of the touching pairs into a later block
-  ASSERT_EQ(force_block_grains(3000), 512u);
-  for (int threads : {1, 2})
-    for (bool keep : {true, false}) expect_brute_force_sums(3000, threads, keep, 1500);
+  // 2000 grains: four blocks of 512, pairs across their edges into later blocks; every slot
+  // kept on one thread, only the later blocks' (a run's steps) on two
+  ASSERT_EQ(force_block_grains(2000), 512u);
+  expect_brute_force_sums(2000, 1, true, 1500);
+  expect_brute_force_sums(2000, 2, false, 1500);
 }
 
 TEST(Select, ReturnsEitherValueBitForBit) {

@@ -166,11 +166,19 @@ TEST(Preparation, ASpinningRattlerDoesNotKeepTheCompressionGoing) {
   // a spin whose energy alone is 20 times the at-rest threshold of 1e-5 P d^2 a grain
   const double spin = std::sqrt(2.0 * 20.0 * 1e-5 * static_cast<double>(p.size()) * p.inv_inertia[rattler]);
   sim.particles_mut().omega[rattler] = spin;
+  const std::uint32_t id = p.id[rattler];  // grains are re-sorted at list builds: found by id after
   const CompressionReport rep = compress_to_pressure(sim, 20.0);
   EXPECT_TRUE(rep.converged) << "kinetic energy " << rep.kinetic_energy_per_grain;
   EXPECT_LE(rep.time, 4.1);                              // the first two windows of 2 t_i
   EXPECT_GT(rep.kinetic_energy_per_grain, 10.0 * 1e-5);  // the spin is still there, and counted out
-  EXPECT_NEAR(rep.free_spin_energy_per_grain, 20.0 * 1e-5, 1e-6);
+  // the spin counted out is the rattler's at the end: it may brush a neighbour on the way and
+  // lose some (2.7% in the trajectory of the unoptimised sanitizer build, 2026-12-25)
+  const Particles& q = sim.particles();
+  const std::size_t at = static_cast<std::size_t>(std::find(q.id.begin(), q.id.end(), id) - q.id.begin());
+  ASSERT_LT(at, q.size());
+  const double left = 0.5 * q.omega[at] * q.omega[at] / q.inv_inertia[at] / static_cast<double>(q.size());
+  EXPECT_GT(left, 15.0 * 1e-5);
+  EXPECT_NEAR(rep.free_spin_energy_per_grain, left, 1e-6);
 }
 
 // Issue 21's grain-body variant: the packing's grains carry a sphere's mass and moment, a saved
