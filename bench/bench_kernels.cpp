@@ -4,6 +4,7 @@
 // against LAMMPS, is `grainflow bench`, tools/bench_matrix.sh and tools/bench_vs_lammps.sh.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -151,6 +152,33 @@ void BM_Triad(benchmark::State& state) {
       24.0 * static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Triad)->Arg(1 << 14)->Arg(1 << 18)->Arg(1 << 24);  // 384 KB (L2), 6 MB (L3), 384 MB (memory)
+
+// What one core reads from memory in k sequential streams at once, 384 MB in all, each advanced
+// a chunk of 512 elements at a time as the step's passes advance their grain arrays: whether the
+// number of streams (about 25 in the force pass) or the core's misses in flight bounds a pass
+// that streams from memory (docs/performance.md "The last fifth at 10^6 grains on one thread").
+void BM_ReadStreams(benchmark::State& state) {
+  const auto k = static_cast<std::size_t>(state.range(0));
+  const std::size_t n = (std::size_t{48} << 20) / k;
+  std::vector<std::vector<double>> in(k, std::vector<double>(n, 1.0));
+  std::vector<double> sum(n, 0.0);
+  for (auto _ : state) {
+    for (std::size_t lo = 0; lo < n; lo += 512) {
+      const std::size_t hi = std::min(n, lo + 512);
+      double* __restrict o = sum.data();
+      for (std::size_t j = 0; j < k; ++j) {
+        const double* __restrict s = in[j].data();
+#pragma omp simd
+        for (std::size_t i = lo; i < hi; ++i) o[i] += s[i];
+      }
+    }
+    benchmark::DoNotOptimize(sum.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["read_bytes_per_s"] = benchmark::Counter(
+      8.0 * static_cast<double>(n * k) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ReadStreams)->Arg(2)->Arg(8)->Arg(24)->Arg(48)->Unit(benchmark::kMillisecond);
 
 // The price of synchronisation, which sets how many parallel regions a time step can afford
 // (docs/performance.md): a parallel region over a loop of n element-wise updates on `threads`
