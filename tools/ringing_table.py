@@ -10,8 +10,14 @@ The numbers are grainflow's own: `grainflow db export-csv --full` computes each 
 cell_ringing block (run/cell_ringing.cpp), fitted again from its psi curve where the record is older than the
 fit in time (2026-12-25; then without errors). Records with no ring of weight 0.01 or more show
 "-"; a lifetime marked * outlasts a third of the fit's window (`window_short`).
+
+A second table gives, per softness and cell size, dv's exponent against I over I <= 0.01 with
+the rings and without them (dv sqrt(1 - all), dv itself where no ring was found): an unweighted
+least-squares slope of the logs of the seeds' means, since dv sqrt(1 - all) has no error of its
+own. It says how much of the steepening of n_v with the cell is the cell's ring.
 """
 import argparse
+import collections
 import csv
 import io
 import math
@@ -54,7 +60,38 @@ def main():
               f"| {fmt(number(r, 'ringing_lifetime'), 3, number(r, 'ringing_lifetime_stderr'))}{'*' if r.get('ringing_window_short') == '1' else ''} "
               f"| {fmt(number(r, 'ringing_quality'), 2)} | {fmt(w_all, 3, number(r, 'ringing_weight_all_peaks_stderr'))} "
               f"| {fmt(dv, 4)} | {fmt(rest, 4)} | {fmt(number(r, 'Psi_gd'), 3)} |")
+    print_ring_free_exponents(rows)
     return 0
+
+
+def slope(xs, ys):
+    """least-squares slope of log y against log x"""
+    lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+
+
+def print_ring_free_exponents(rows):
+    by_cell = collections.defaultdict(lambda: collections.defaultdict(list))  # (K, N) -> I -> [(dv, rest)]
+    for r in rows:
+        dv, w_all = number(r, "dv_over_gd"), number(r, "ringing_weight_all_peaks")
+        if dv is None or float(r["I"]) > 0.01 or (w_all is not None and w_all >= 1.0):
+            continue
+        rest = dv * math.sqrt(1.0 - w_all) if w_all is not None else dv
+        by_cell[(float(r["K"]), int(r["N"]))][float(r["I"])].append((dv, rest))
+    print()
+    print("dv's exponent against I over I <= 0.01, with the rings and without them (unweighted slope of the seeds' means):")
+    print()
+    print("| K | N | I's | dv/(gd d) at each I | n_v | dv sqrt(1 - all) at each I | n_v without the rings |")
+    print("|---|---|---|---|---|---|---|")
+    for (k, n), at in sorted(by_cell.items()):
+        i_s = sorted(at)
+        if len(i_s) < 3:
+            continue
+        dv = [sum(a for a, _ in at[i]) / len(at[i]) for i in i_s]
+        rest = [sum(b for _, b in at[i]) / len(at[i]) for i in i_s]
+        print(f"| {k:g} | {n} | {', '.join(f'{i:g}' for i in i_s)} | {', '.join(fmt(v, 3) for v in dv)} "
+              f"| {slope(i_s, dv):+.3f} | {', '.join(fmt(v, 3) for v in rest)} | {slope(i_s, rest):+.3f} |")
 
 
 if __name__ == "__main__":
